@@ -1,0 +1,47 @@
+"""The ``treadopt`` command.
+
+Each sub-command lives in ``treadopt.commands.<name>`` and registers itself
+with :func:`register`; this module only assembles them.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import typer
+
+app = typer.Typer(
+    name="treadopt",
+    help="Railway wheel tread profile design: geometry, dynamics, assessment, optimisation.",
+    no_args_is_help=True,
+    add_completion=False,
+)
+
+# Order is the order shown in --help.
+_COMMAND_MODULES = (
+    "profiles",
+    "geometry",
+    "track",
+    "contact",
+    "simulate",
+    "assess",
+    "optimize",
+)
+
+
+def _register_all() -> None:
+    for name in _COMMAND_MODULES:
+        try:
+            module = importlib.import_module(f"treadopt.commands.{name}")
+        except ModuleNotFoundError as exc:  # command module not built yet
+            if exc.name != f"treadopt.commands.{name}":
+                raise
+            continue
+        module.register(app)
+
+
+_register_all()
+
+
+def main() -> None:  # pragma: no cover - console entry point
+    app()

@@ -1,0 +1,39 @@
+"""Helpers shared by the CLI sub-commands."""
+
+from __future__ import annotations
+
+import json
+import sys
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+import typer
+from rich.console import Console
+
+from treadopt.errors import TreadoptError
+
+console = Console(stderr=True)
+
+
+def _default(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def print_json(data: Any) -> None:
+    """Write ``data`` as JSON to stdout (numpy values converted)."""
+    sys.stdout.write(json.dumps(data, indent=2, default=_default) + "\n")
+
+
+@contextmanager
+def user_errors():
+    """Turn treadopt errors into a one-line message and exit code 2."""
+    try:
+        yield
+    except TreadoptError as exc:
+        console.print(f"[red]error:[/red] {exc}")
+        raise typer.Exit(code=2) from exc

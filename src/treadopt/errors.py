@@ -1,0 +1,65 @@
+"""Exceptions raised by treadopt.
+
+Every error names the offending input, its value and the valid range, so an
+engineer can fix the call without reading the source.
+"""
+
+from __future__ import annotations
+
+
+class TreadoptError(Exception):
+    """Base class of all treadopt errors."""
+
+
+class InputError(TreadoptError, ValueError):
+    """An argument is outside its valid range or of the wrong form."""
+
+    def __init__(self, name: str, value: object, valid: str, detail: str = ""):
+        self.name = name
+        self.value = value
+        self.valid = valid
+        msg = f"{name} = {value!r} is invalid; valid: {valid}"
+        if detail:
+            msg += f" ({detail})"
+        super().__init__(msg)
+
+
+class ProfileError(TreadoptError, ValueError):
+    """A profile definition or its data points are malformed."""
+
+
+class ProfileFormatError(ProfileError):
+    """A profile file could not be parsed; names the file and line."""
+
+    def __init__(self, path: object, line: int | None, detail: str):
+        self.path = path
+        self.line = line
+        where = f"{path}" if line is None else f"{path}, line {line}"
+        super().__init__(f"{where}: {detail}")
+
+
+class InfeasibleProfileError(ProfileError):
+    """A design vector has no valid tangent-arc profile (constraints g1/g2).
+
+    An optimiser catches this to mark the individual inferior.
+    """
+
+    def __init__(self, constraint: str, detail: str):
+        self.constraint = constraint
+        super().__init__(f"infeasible profile ({constraint}): {detail}")
+
+
+class ContactError(TreadoptError):
+    """Rigid contact or contact mechanics could not be evaluated."""
+
+
+class NonConvexContactError(ContactError, ValueError):
+    """Hertz contact with a non-positive curvature sum (conformal/concave)."""
+
+
+class SimulationError(TreadoptError):
+    """A simulation could not be set up (a run that blows up returns a status)."""
+
+
+class ConfigError(TreadoptError, ValueError):
+    """A TOML configuration file is malformed or has unknown keys."""

@@ -1,0 +1,37 @@
+"""Shared test fixtures.
+
+Tests that read the external reference data carry ``@pytest.mark.reference``
+and use the ``reference_dir`` fixture.  The folder comes from the environment
+variable ``TREADOPT_REFERENCE_DIR`` (default ``../shared/reference`` from the
+repository root).  When it is absent those tests skip with a clear reason,
+unless ``TREADOPT_REQUIRE_REFERENCE=1`` (set by ``.ci/run``), where a missing
+folder is a failure.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def _reference_dir() -> Path:
+    env = os.environ.get("TREADOPT_REFERENCE_DIR")
+    return Path(env) if env else (REPO_ROOT / ".." / "shared" / "reference").resolve()
+
+
+@pytest.fixture(scope="session")
+def reference_dir() -> Path:
+    path = _reference_dir()
+    if not (path / "geometry.md").is_file():
+        msg = (
+            f"reference data not found at {path} (set TREADOPT_REFERENCE_DIR to the "
+            "folder holding geometry.md, en15302/ and profiles/)"
+        )
+        if os.environ.get("TREADOPT_REQUIRE_REFERENCE") == "1":
+            pytest.fail(msg)
+        pytest.skip(msg)
+    return path
