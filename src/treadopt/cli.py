@@ -40,6 +40,13 @@ def _register_all() -> None:
         module.register(app)
 
 
+
+
+@app.callback()
+def _root() -> None:
+    """treadopt: wheel tread profile design (run a sub-command with --help)."""
+
+
 _register_all()
 
 
