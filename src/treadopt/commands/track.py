@@ -1,0 +1,176 @@
+"""``treadopt track``: line geometry and a track irregularity sample, with plots."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from treadopt.commands._common import console, print_json, user_errors
+from treadopt.errors import InputError
+from treadopt.track import Circular, Line, Straight, ideal, presets, to_csv
+from treadopt.track.alignment import balance_speed
+from treadopt.track.irregularity import synthesize, write_table_csv
+from treadopt.track.spectra import get_spectrum, spectrum_names
+
+LINE_CSV = "line.csv"
+IRREGULARITY_CSV = "irregularity.csv"
+
+
+def _line(preset: str | None, length_m: float | None) -> Line:
+    if preset is not None and length_m is not None:
+        raise InputError("--length-m", length_m, "not together with --preset (pick one)")
+    if length_m is not None:
+        return Line((Straight(length_m),), name=f"straight-{length_m:g}m")
+    return presets.get(preset or "paper-r800")
+
+
+def write_line_csv(line: Line, path: Path, dx: float) -> Path:
+    """Line geometry on a grid of ``dx`` [m]: x [m], curvature [1/m], cant [mm], heading [rad]."""
+    s = line.sample(dx)
+    data = np.column_stack((s.x, s.curvature, s.superelevation * 1e3, s.heading))
+    header = (
+        f"# treadopt line '{line.name}'; curvature + = left-hand; superelevation = outer rail "
+        f"cant; rail spacing {line.rail_spacing:g} m\nx,curvature,superelevation_mm,heading"
+    )
+    return write_table_csv(path, data, header, fmt=("%.4f", "%.9e", "%.4f", "%.9e"))
+
+
+def _curves(line: Line) -> list[dict]:
+    out = []
+    for start, sec in zip(line.section_starts, line.sections, strict=True):
+        if isinstance(sec, Circular):
+            v = balance_speed(sec.radius, sec.superelevation, line.rail_spacing)
+            out.append(
+                {
+                    "start_m": float(start),
+                    "length_m": float(sec.length),
+                    "radius_m": float(sec.radius),
+                    "direction": sec.direction,
+                    "superelevation_mm": float(sec.superelevation) * 1e3,
+                    "balance_speed_kmh": float(v) * 3.6,
+                }
+            )
+    return out
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``track`` command to ``app``."""
+
+    @app.command("track")
+    def track(
+        out: Annotated[Path, typer.Option("--out", help="Output folder (created if missing).")],
+        preset: Annotated[
+            str | None,
+            typer.Option(
+                "--preset", help=f"Line preset: {', '.join(presets.names())} (default paper-r800)."
+            ),
+        ] = None,
+        length_m: Annotated[
+            float | None,
+            typer.Option(
+                "--length-m", help="Straight line of this length [m] instead of a preset."
+            ),
+        ] = None,
+        irregularity: Annotated[
+            str,
+            typer.Option(
+                "--irregularity", help=f"Spectrum: {', '.join(spectrum_names())}, or 'none'."
+            ),
+        ] = "fra5",
+        seed: Annotated[int, typer.Option("--seed", help="Seed of the irregularity sample.")] = 1,
+        dx_m: Annotated[float, typer.Option("--dx-m", help="Grid spacing [m].")] = 0.25,
+        min_wavelength_m: Annotated[
+            float, typer.Option("--min-wavelength-m", help="Shortest wavelength [m].")
+        ] = 1.0,
+        max_wavelength_m: Annotated[
+            float, typer.Option("--max-wavelength-m", help="Longest wavelength [m].")
+        ] = 50.0,
+        method: Annotated[
+            str, typer.Option("--method", help="'harmonics' or 'ifft'.")
+        ] = "harmonics",
+        n_harmonics: Annotated[
+            int, typer.Option("--n-harmonics", help="Harmonics per channel.")
+        ] = 2000,
+        plots: Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG plots.")] = True,
+        json_out: Annotated[bool, typer.Option("--json", help="JSON summary on stdout.")] = False,
+    ) -> None:
+        """Write line geometry and an irregularity sample (CSV, mm) plus plots to --out."""
+        with user_errors():
+            line = _line(preset, length_m)
+            band = (min_wavelength_m, max_wavelength_m)
+            with console.status("synthesising irregularity", spinner="dots"):
+                if irregularity == "none":
+                    spectrum = None
+                    irr = ideal(line.length, dx_m)
+                else:
+                    spectrum = get_spectrum(irregularity)
+                    irr = synthesize(
+                        spectrum,
+                        line.length,
+                        seed,
+                        wavelength_band=band,
+                        dx=dx_m,
+                        n_harmonics=n_harmonics,
+                        method=method,
+                    )
+            out.mkdir(parents=True, exist_ok=True)
+            files = {
+                "line_csv": write_line_csv(line, out / LINE_CSV, dx_m),
+                "irregularity_csv": to_csv(irr, out / IRREGULARITY_CSV),
+            }
+            if plots:
+                with console.status("plotting", spinner="dots"):
+                    files |= _plots(line, irr, spectrum, band, out)
+            rms_mm = {k: v * 1e3 for k, v in irr.rms().items()}
+            target_mm = (
+                {c: spectrum.rms(c, band) * 1e3 for c in spectrum.channels} if spectrum else {}
+            )
+            summary = {
+                "line": line.name,
+                "length_m": line.length,
+                "gauge_mm": line.gauge * 1e3,
+                "rail_spacing_mm": line.rail_spacing * 1e3,
+                "curves": _curves(line),
+                "irregularity": irregularity,
+                "seed": seed,
+                "method": method,
+                "dx_m": float(irr.x[1] - irr.x[0]),
+                "wavelength_band_m": list(band),
+                "rms_mm": rms_mm,
+                "target_rms_mm": target_mm,
+                "files": {k: str(v) for k, v in files.items()},
+            }
+            if json_out:
+                print_json(summary)
+            else:
+                _print_table(summary)
+
+
+def _plots(line, irr, spectrum, band, out: Path) -> dict[str, Path]:
+    # Imported here so that the CLI starts without loading matplotlib.
+    from treadopt.report.track_plots import plot_irregularity, plot_line, plot_psd, save_png
+
+    files = {
+        "line_png": save_png(plot_line(line), out / "line.png"),
+        "irregularity_png": save_png(plot_irregularity(irr), out / "irregularity.png"),
+    }
+    if spectrum is not None:
+        files["psd_png"] = save_png(plot_psd(irr, spectrum, band), out / "psd.png")
+    return files
+
+
+def _print_table(summary: dict) -> None:
+    table = Table(title=f"{summary['line']} ({summary['length_m']:g} m), {summary['irregularity']}")
+    table.add_column("channel")
+    table.add_column("RMS [mm]", justify="right")
+    table.add_column("target [mm]", justify="right")
+    for name, value in summary["rms_mm"].items():
+        target = summary["target_rms_mm"].get(name)
+        table.add_row(name, f"{value:.3f}", "" if target is None else f"{target:.3f}")
+    console.print(table)
+    for name, path in summary["files"].items():
+        console.print(f"{name}: {path}")
