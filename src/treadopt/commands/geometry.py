@@ -1,0 +1,217 @@
+"""``treadopt geometry``: rigid contact geometry, Δr and equivalent conicity of a pair.
+
+Writes, to ``--out`` (default ``treadopt-out/geometry``):
+
+* ``contact_points_3mm.png`` / ``contact_points_full.png``: contact point
+  pairs on the wheel and rail profiles for |y| <= 3 mm and the whole table
+  (paper Fig. 7), left wheel;
+* ``conicity.png``: EN 15302 equivalent conicity for 1-10 mm (paper Fig. 8);
+* ``delta_r.png``: rolling-radius difference against y (paper Fig. 9);
+* ``contact_table.csv`` (mm, deg) and ``contact_table.npz``
+  (:class:`~treadopt.contact.table.ContactTable`, SI);
+* ``conicity.csv``: amplitude_mm, tan_gamma_e.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from treadopt._atomic import atomic_write_text
+from treadopt.commands._common import console, print_json, user_errors
+from treadopt.contact.geometry import WheelsetGeometry
+from treadopt.contact.table import ContactTable, build_contact_table
+from treadopt.errors import InputError
+from treadopt.profiles import library
+from treadopt.profiles.io import read_profile
+from treadopt.report.geometry_plots import (
+    plot_conicity,
+    plot_contact_points,
+    plot_delta_r,
+    save_png,
+)
+
+DEFAULT_OUT = Path("treadopt-out") / "geometry"
+AMPLITUDES_MM = np.arange(1, 11, dtype=float)
+BAND_Y_MAX = 3e-3
+
+
+def load_profile(spec: str, kind: str):
+    """A built-in profile by name, or a profile file (``read_profile``) if ``spec`` is a path."""
+    path = Path(spec)
+    if path.is_file():
+        return read_profile(path, kind)
+    profile = library.get(spec)
+    if profile.kind != kind:
+        raise InputError(f"--{kind}", spec, f"a {kind} profile (built-in or file)",
+                         f"{spec} is a {profile.kind}")
+    return profile
+
+
+def cant_angle(cant: float) -> float:
+    """Rail inclination [rad] from ``--cant``: N >= 1 means 1:N, 0 < x < 1 a ratio, 0 none."""
+    if not (math.isfinite(cant) and cant >= 0):
+        raise InputError("--cant", cant, "0 (none), a ratio in (0, 1) or N >= 1 meaning 1:N")
+    if cant == 0:
+        return 0.0
+    ratio = 1.0 / cant if cant >= 1 else cant
+    if ratio > 0.1:
+        raise InputError("--cant", cant, "inclination up to 1:10 (ratio <= 0.1)")
+    return math.atan(ratio)
+
+
+def table_csv_text(table: ContactTable) -> str:
+    """The contact table as CSV text: lengths in mm, angles in deg."""
+    cols = ["y_mm", "delta_r_mm", "roll_mrad", "dz_mm"]
+    data = [table.y * 1e3, table.delta_r * 1e3, table.roll * 1e3, table.dz * 1e3]
+    for w, side in enumerate(("left", "right")):
+        for p in (0, 1):
+            tag = f"{side}{p}"
+            for name, arr, scale in (("s_wheel_mm", table.s_wheel, 1e3),
+                                     ("s_rail_mm", table.s_rail, 1e3),
+                                     ("r_mm", table.r, 1e3),
+                                     ("delta_deg", table.delta, 180 / math.pi),
+                                     ("R_wheel_mm", table.R_wheel, 1e3),
+                                     ("R_rail_mm", table.R_rail, 1e3),
+                                     ("gap_mm", table.gap, 1e3)):
+                cols.append(f"{tag}_{name}")
+                data.append(arr[:, w, p] * scale)
+            cols.append(f"{tag}_valid")
+            data.append(table.valid[:, w, p].astype(float))
+    header = (
+        f"# treadopt contact table: wheels {table.names[0]}/{table.names[1]}, rails "
+        f"{table.names[2]}/{table.names[3]}; wheel 0/left, 1/right; point 0 primary, "
+        "1 secondary (valid=0: absent, copies point 0)\n"
+    )
+    lines = [header + ",".join(cols)]
+    block = np.column_stack(data)
+    lines += [",".join(f"{v:.6f}" for v in row) for row in block]
+    return "\n".join(lines) + "\n"
+
+
+def _geometry_mm(g: WheelsetGeometry) -> dict:
+    return {
+        "gauge_mm": g.gauge * 1e3, "gauge_height_mm": g.gauge_height * 1e3,
+        "back_to_back_mm": g.back_to_back * 1e3, "r0_left_mm": g.r0_left * 1e3,
+        "r0_right_mm": g.r0_right * 1e3, "cant_rad": g.cant,
+        "cant_ratio": math.tan(g.cant), "rails_pre_canted": g.rails_pre_canted,
+    }
+
+
+def run_geometry(wheel: str, rail: str, right_wheel: str | None, right_rail: str | None,
+                 geometry: WheelsetGeometry, out: Path, roll: bool = True) -> dict:
+    """Build the table, write plots/CSV/NPZ to ``out`` and return the JSON summary."""
+    wl = load_profile(wheel, "wheel")
+    wr = load_profile(right_wheel, "wheel") if right_wheel else wl
+    rl = load_profile(rail, "rail")
+    rr = load_profile(right_rail, "rail") if right_rail else rl
+    with console.status("solving rigid contact", spinner="dots"):
+        table = build_contact_table(wl, wr, rl, rr, geometry, roll=roll)
+    amps = AMPLITUDES_MM * 1e-3
+    te = np.asarray(table.equivalent_conicity(amps))
+    band = table.band_width(BAND_Y_MAX)
+
+    out.mkdir(parents=True, exist_ok=True)
+    label = f"{wl.name}/{rl.name}" if wr is wl and rr is rl else (
+        f"{wl.name}+{wr.name}/{rl.name}+{rr.name}")
+    files = {
+        "contact_points_3mm": save_png(
+            plot_contact_points(table, wl, rl, y_range=(-BAND_Y_MAX, BAND_Y_MAX)),
+            out / "contact_points_3mm.png"),
+        "contact_points_full": save_png(plot_contact_points(table, wl, rl),
+                                        out / "contact_points_full.png"),
+        "conicity_png": save_png(plot_conicity(amps, {label: te}), out / "conicity.png"),
+        "delta_r_png": save_png(plot_delta_r({label: table}), out / "delta_r.png"),
+        "table_csv": atomic_write_text(out / "contact_table.csv", table_csv_text(table)),
+        "table_npz": table.save(out / "contact_table.npz"),
+        "conicity_csv": atomic_write_text(
+            out / "conicity.csv",
+            "amplitude_mm,tan_gamma_e\n"
+            + "".join(f"{a:.3f},{v:.6f}\n" for a, v in zip(AMPLITUDES_MM, te, strict=True))),
+    }
+    two_point = table.valid[:, :, 1].any(axis=1)
+    return {
+        "wheel_left": wl.name, "wheel_right": wr.name, "rail_left": rl.name,
+        "rail_right": rr.name,
+        "geometry": _geometry_mm(geometry),
+        "roll": roll,
+        "conicity": {"method": "en15302", "amplitude_mm": AMPLITUDES_MM.tolist(),
+                     "tan_gamma_e": te.tolist()},
+        "contact_band_mm": {"y_max_mm": BAND_Y_MAX * 1e3, "left": float(band[0]) * 1e3,
+                            "right": float(band[1]) * 1e3},
+        "delta_r_at_3mm_mm": float(np.interp(3e-3, table.y, table.delta_r)) * 1e3,
+        "two_point_y_mm": (table.y[two_point] * 1e3).round(3).tolist(),
+        "files": {k: str(v) for k, v in files.items()},
+    }
+
+
+def _print_summary(summary: dict) -> None:
+    t = Table(title=f"{summary['wheel_left']} on {summary['rail_left']}: equivalent conicity")
+    t.add_column("amplitude [mm]", justify="right")
+    t.add_column("tan(gamma_e)", justify="right")
+    con = summary["conicity"]
+    for a, v in zip(con["amplitude_mm"], con["tan_gamma_e"], strict=True):
+        t.add_row(f"{a:g}", f"{v:.4f}")
+    console.print(t)
+    band = summary["contact_band_mm"]
+    console.print(f"contact band |y| <= 3 mm: left {band['left']:.2f} mm, right "
+                  f"{band['right']:.2f} mm")
+    console.print(f"files in {Path(summary['files']['table_csv']).parent}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``geometry`` command to ``app``."""
+
+    @app.command("geometry")
+    def geometry(
+        wheel: Annotated[str, typer.Option(
+            "--wheel", help="Wheel: built-in name (LM, LMA, S1002) or profile file.")] = "LM",
+        rail: Annotated[str, typer.Option(
+            "--rail", help="Rail: built-in name (CN60, 60E1, CN60N) or profile file.")] = "CN60",
+        right_wheel: Annotated[str | None, typer.Option(
+            "--right-wheel", help="Different right wheel (name or file); default = --wheel.")]
+        = None,
+        right_rail: Annotated[str | None, typer.Option(
+            "--right-rail", help="Different right rail (name or file); default = --rail.")]
+        = None,
+        gauge_mm: Annotated[float, typer.Option("--gauge-mm", help="Track gauge [mm].")] = 1435.0,
+        gauge_height_mm: Annotated[float, typer.Option(
+            "--gauge-height-mm", help="Gauge point below the rail top [mm] (EN: 14).")] = 16.0,
+        b2b_mm: Annotated[float, typer.Option(
+            "--b2b-mm", help="Wheel back-to-back distance [mm] (EN: 1360).")] = 1353.0,
+        cant: Annotated[float, typer.Option(
+            "--cant", help="Rail inclination: N >= 1 means 1:N (40 = 1:40), a value in (0, 1) "
+            "is the ratio itself (0.025 = 1:40), 0 = none.")] = 40.0,
+        rails_pre_canted: Annotated[bool, typer.Option(
+            "--rails-pre-canted", help="Rail profiles already carry the inclination "
+            "(--cant is then ignored).")] = False,
+        r0_mm: Annotated[float, typer.Option(
+            "--r0-mm", help="Nominal rolling radius [mm].")] = 420.0,
+        r0_right_mm: Annotated[float | None, typer.Option(
+            "--r0-right-mm", help="Right wheel rolling radius [mm]; default = --r0-mm.")]
+        = None,
+        roll: Annotated[bool, typer.Option(
+            "--roll/--no-roll", help="Solve wheelset roll (default) or keep it zero "
+            "(EN 15302 benchmark convention).")] = True,
+        out: Annotated[Path, typer.Option(
+            "--out", help="Output folder (default treadopt-out/geometry).")] = DEFAULT_OUT,
+        json_out: Annotated[bool, typer.Option("--json", help="JSON summary on stdout.")]
+        = False,
+    ) -> None:
+        """Contact points, rolling-radius difference and EN 15302 conicity of a wheel/rail pair."""
+        with user_errors():
+            geo = WheelsetGeometry(
+                gauge=gauge_mm * 1e-3, gauge_height=gauge_height_mm * 1e-3,
+                back_to_back=b2b_mm * 1e-3, r0_left=r0_mm * 1e-3,
+                r0_right=(r0_mm if r0_right_mm is None else r0_right_mm) * 1e-3,
+                cant=cant_angle(cant), rails_pre_canted=rails_pre_canted,
+            )
+            summary = run_geometry(wheel, rail, right_wheel, right_rail, geo, out, roll)
+        _print_summary(summary)
+        if json_out:
+            print_json(summary)
