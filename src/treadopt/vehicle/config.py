@@ -1,0 +1,88 @@
+"""Wagon parameters from / to TOML files.
+
+A file overrides any subset of :class:`~treadopt.vehicle.parameters.WagonParameters`.
+Keys are the field names, either flat (``carbody_mass = 17500``) or grouped
+in tables whose name is the field prefix (``[carbody]`` ``mass = 17500``).
+Lengths may be given in millimetres with a ``_mm`` suffix
+(``wheelbase_mm = 1750``) and angles in degrees with ``_deg``.  Unknown keys
+raise :class:`~treadopt.errors.ConfigError`; values are range-checked by the
+dataclass (InputError naming the parameter).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+
+import tomli_w
+
+from treadopt.errors import ConfigError
+from treadopt.vehicle.parameters import WagonParameters
+
+
+def _flatten(data: dict, prefix: str = "") -> dict[str, object]:
+    out: dict[str, object] = {}
+    for key, value in data.items():
+        name = f"{prefix}_{key}" if prefix else str(key)
+        if isinstance(value, dict):
+            out.update(_flatten(value, name))
+        else:
+            out[name] = value
+    return out
+
+
+def wagon_from_mapping(data: dict, base: WagonParameters | None = None,
+                       source: str = "<mapping>") -> WagonParameters:
+    """Wagon parameters from a (possibly nested) mapping of overrides."""
+    base = WagonParameters() if base is None else base
+    meta = {f.name: f.metadata for f in fields(WagonParameters)}
+    values: dict[str, float] = {}
+    for key, value in _flatten(data).items():
+        name, scale = key, 1.0
+        if key.endswith("_mm") and key[:-3] in meta and meta[key[:-3]]["unit"] == "m":
+            name, scale = key[:-3], 1e-3
+        elif key.endswith("_deg") and key[:-4] in meta and meta[key[:-4]]["unit"] == "rad":
+            name, scale = key[:-4], math.pi / 180.0
+        if name not in meta:
+            raise ConfigError(f"{source}: unknown wagon parameter {key!r}")
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"{source}: {key} = {value!r} is not a number")
+        if name in values:
+            raise ConfigError(f"{source}: parameter {name!r} given twice")
+        values[name] = float(value) * scale
+    return base.replace(**values)
+
+
+def load_wagon(path, base: WagonParameters | None = None) -> WagonParameters:
+    """Read a TOML file of parameter overrides (see module docstring)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from exc
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: invalid TOML ({exc})") from exc
+    return wagon_from_mapping(data, base, str(path))
+
+
+def save_wagon(wagon: WagonParameters, path) -> Path:
+    """Write all parameters to a TOML file (SI, flat keys; atomic write)."""
+    path = Path(path)
+    data = {f.name: getattr(wagon, f.name) for f in fields(wagon)}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name, suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            tomli_w.dump(data, fh)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

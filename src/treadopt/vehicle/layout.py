@@ -1,0 +1,161 @@
+"""Index layout shared by the numba kernels of the wagon model.
+
+Every body has six coordinates (x, y, z, roll, pitch, yaw) relative to its
+nominal position in the track frame at its own station along the line; the
+coordinates a body does not have are locked (zero inverse mass).  The
+wheelset "pitch" coordinate is its spin perturbation.  The lumped rail under
+each wheel (optional) adds a lateral and a vertical coordinate.
+
+Bodies: 0 car body; 1, 2 bolsters (bogie 0 leading); 3..6 side frames
+(bogie j, side s -> 3 + 2j + s, s = 0 left); 7..10 wheelsets (w = 2j + k,
+k = 0 leading axle of the bogie).
+"""
+
+from __future__ import annotations
+
+N_BOGIES = 2
+N_WHEELSETS = 4
+N_BODIES = 11
+CAR = 0
+BOLSTER0 = 1
+SIDEFRAME0 = 3
+WHEELSET0 = 7
+DX, DY, DZ, DROLL, DPITCH, DYAW = range(6)
+N_BODY_Q = 6 * N_BODIES
+RAIL0 = N_BODY_Q  # rail coordinates: RAIL0 + 4 w + 2 s + (0 lateral, 1 vertical)
+NQ = N_BODY_Q + 4 * N_WHEELSETS
+NX = 2 * NQ
+
+# stations: 0 car centre, 1..2 bogie centres, 3..6 wheelsets
+N_STATIONS = 7
+# pairs (parent station -> child station): 0..1 car -> bogie j; 2..5 bogie j -> wheelset 2j+k
+N_PAIRS = 6
+
+# --- slider (elasto-slip) internal states ----------------------------------
+# wedge pair per bogie side: 2 (vertical, lateral); primary per axle box: 2
+# (longitudinal, lateral); yaw friction per bogie: 1
+U_WEDGE0 = 0  # + 2 (2 j + s) + (0 vertical, 1 lateral)
+U_PRIM0 = 8  # + 2 (4 j + 2 k + s) + (0 longitudinal, 1 lateral)
+U_YAW0 = 24  # + j
+NU = 26
+
+# --- columns of the sampled track array (row = distance grid point) ------
+TS_KAPPA, TS_DKAPPA, TS_THETA, TS_DTHETA, TS_DDTHETA = range(5)
+N_TS = 5
+TP_E, TP_DE, TP_DTH, TP_DDTH, TP_DH, TP_DDH = range(6)
+N_TP = 6
+TI_YL, TI_YR, TI_ZL, TI_ZR = range(4)  # value; derivative at + 4
+N_TI = 8
+TRK_STATION0 = 0
+TRK_PAIR0 = N_TS * N_STATIONS
+TRK_IRR0 = TRK_PAIR0 + N_TP * N_PAIRS
+N_TRK = TRK_IRR0 + N_TI * N_WHEELSETS
+
+# --- columns of the contact table (per wheelset, y row, wheel side) ---------
+(
+    CT_R, CT_SIN, CT_COS, CT_ARM, CT_S, CT_GAP, CT_VALID, CT_GH, CT_CA, CT_CB,
+    CT_F11, CT_F22, CT_F23, CT_F33, CT_H, CT_DH,
+) = range(16)
+N_CT_POINT = 16
+# per-wheel columns after the two point blocks (same value on every row):
+# lateral range [m] of the wheel relative to its rail before flange climb
+CT_YLO = 2 * N_CT_POINT
+CT_YHI = CT_YLO + 1
+N_CT = CT_YHI + 1
+
+# --- per-wheelset contact output row -----------------------------------------
+# generalised forces on the wheelset (x, y, z, roll, pitch, yaw) then per side
+# s a block of N_CO_SIDE values at CO_SIDE0 + s * N_CO_SIDE
+CO_SIDE0 = 6
+(
+    CS_Q, CS_P, CS_XI_X, CS_XI_Y, CS_SPIN, CS_FX, CS_FY, CS_S, CS_TGAMMA,
+    CS_FYT, CS_FZT, CS_E, CS_YREL, CS_OUT, CS_NFLANGE, CS_ANGLE,
+) = range(16)
+N_CO_SIDE = 16
+N_CO = CO_SIDE0 + 2 * N_CO_SIDE
+
+# --- creep laws ----------------------------------------------------------------
+LAW_SHE, LAW_POLACH, LAW_LINEAR, LAW_LINEAR_FIXED = range(4)
+CREEP_LAWS = {"she": LAW_SHE, "polach": LAW_POLACH, "linear": LAW_LINEAR}
+
+# --- packed parameter vector ---------------------------------------------------
+PAR_NAMES = (
+    "V", "G", "R0", "LC", "LT", "DJ", "DS", "DSB", "RCP",
+    "HC", "HB", "HSF", "HSP", "HCP", "HFL",
+    "MC", "MB", "MSF", "MW", "ICX", "ICY", "ICZ", "IBX", "IBZ", "ISY", "ISZ",
+    "IWX", "IWY", "IWZ",
+    "KSZ", "KSY", "KSX", "KWZ", "TANB", "MUW", "KWST", "CBL", "KBL",
+    "KPZ", "CPZ", "KPX", "KPY", "MUP", "GPX", "GPY", "KPS",
+    "KBAR", "LCB",
+    "KCPZ", "CCPZ", "KCPY", "CCPY", "MUCP", "KPSI",
+    "FSB0", "KSB", "TSB", "KSBS", "MUSB",
+    "E", "NU", "GSH", "MU", "CN", "KA", "KS", "LAW", "F11", "F22",
+    "RAIL", "MRY", "KRY", "CRY", "MRZ", "KRZ", "CRZ",
+    "FCP0", "FN0", "FWS0", "FP0",
+    "VREG", "X0", "TX0", "TDX", "TN", "Y0", "DYT", "NY",
+)
+(
+    P_V, P_G, P_R0, P_LC, P_LT, P_DJ, P_DS, P_DSB, P_RCP,
+    P_HC, P_HB, P_HSF, P_HSP, P_HCP, P_HFL,
+    P_MC, P_MB, P_MSF, P_MW, P_ICX, P_ICY, P_ICZ, P_IBX, P_IBZ, P_ISY, P_ISZ,
+    P_IWX, P_IWY, P_IWZ,
+    P_KSZ, P_KSY, P_KSX, P_KWZ, P_TANB, P_MUW, P_KWST, P_CBL, P_KBL,
+    P_KPZ, P_CPZ, P_KPX, P_KPY, P_MUP, P_GPX, P_GPY, P_KPS,
+    P_KBAR, P_LCB,
+    P_KCPZ, P_CCPZ, P_KCPY, P_CCPY, P_MUCP, P_KPSI,
+    P_FSB0, P_KSB, P_TSB, P_KSBS, P_MUSB,
+    P_E, P_NU, P_GSH, P_MU, P_CN, P_KA, P_KS, P_LAW, P_F11, P_F22,
+    P_RAIL, P_MRY, P_KRY, P_CRY, P_MRZ, P_KRZ, P_CRZ,
+    P_FCP0, P_FN0, P_FWS0, P_FP0,
+    P_VREG, P_X0, P_TX0, P_TDX, P_TN, P_Y0, P_DYT, P_NY,
+) = range(len(PAR_NAMES))
+N_PAR = len(PAR_NAMES)
+
+# --- recorded channels (flat row per output sample) ------------------------------
+# (name, shape per sample, unit); per wheel (4, 2), per wheelset (4,), per side
+# frame (2, 2), per bolster / car-body floor point (2,)
+CHANNELS = (
+    ("wheel_lateral_force", (4, 2), "N"),
+    ("wheel_vertical_force", (4, 2), "N"),
+    ("creepage_x", (4, 2), "-"),
+    ("creepage_y", (4, 2), "-"),
+    ("spin", (4, 2), "1/m"),
+    ("creep_force_x", (4, 2), "N"),
+    ("creep_force_y", (4, 2), "N"),
+    ("contact_s_wheel", (4, 2), "m"),
+    ("wear_number", (4, 2), "N"),
+    ("flange_normal_force", (4, 2), "N"),
+    ("contact_angle", (4, 2), "rad"),
+    ("wheelset_lateral_displacement", (4,), "m"),
+    ("wheelset_yaw", (4,), "rad"),
+    ("wheelset_lateral_acceleration", (4,), "m/s2"),
+    ("sideframe_lateral_acceleration", (2, 2), "m/s2"),
+    ("bolster_lateral_acceleration", (2,), "m/s2"),
+    ("carbody_lateral_acceleration", (2,), "m/s2"),
+    ("carbody_vertical_acceleration", (2,), "m/s2"),
+    ("carbody_lateral_displacement", (1,), "m"),
+    ("carbody_roll", (1,), "rad"),
+)
+
+
+def _channel_offsets():
+    offsets = {}
+    o = 0
+    for name, shape, _unit in CHANNELS:
+        n = 1
+        for d in shape:
+            n *= d
+        offsets[name] = o
+        o += n
+    return offsets, o
+
+
+CHANNEL_OFFSETS, N_CHANNEL_VALUES = _channel_offsets()
+(
+    CH_Q, CH_P, CH_XIX, CH_XIY, CH_SPIN, CH_FX, CH_FY, CH_SW, CH_TG, CH_FN, CH_ANGLE,
+    CH_WSY, CH_WSYAW, CH_WSACC, CH_SFACC, CH_BACC, CH_CBLAT, CH_CBVERT, CH_CBY, CH_CBROLL,
+) = (CHANNEL_OFFSETS[name] for name, _s, _u in CHANNELS)
+
+# --- run status codes -------------------------------------------------------------
+ST_RUNNING, ST_OK, ST_DERAILED, ST_BLEW_UP, ST_LIFT_OFF = range(5)
+STATUS_NAMES = {ST_OK: "ok", ST_DERAILED: "derailed", ST_BLEW_UP: "blew_up", ST_LIFT_OFF: "lift_off"}

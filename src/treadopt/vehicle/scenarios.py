@@ -1,0 +1,108 @@
+"""The paper's named simulation scenarios (paper §2.2 Table 1, §5.3-5.4).
+
+* ``paper-straight``: 600 m straight, US FRA class 5 irregularity, 90 km/h.
+* ``paper-curve``: the R800 line of Table 1 (600 m straight, 100 m
+  transition, 500 m R800 with 100 mm cant, 100 m transition; left-hand),
+  FRA class 5 irregularity, 90 km/h.
+
+Both sample at 200 Hz.  The irregularity is ``treadopt.track.synthesize``
+of the ``"fra5"`` spectrum over the line length with the given seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from treadopt.errors import InputError
+from treadopt.track import Circular, Line, Straight, Transition, presets, synthesize
+from treadopt.vehicle.parameters import WagonParameters
+from treadopt.vehicle.result import SimulationResult
+from treadopt.vehicle.simulate import simulate
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A named run: line preset, irregularity spectrum, speed [m/s], rate [Hz]."""
+
+    name: str
+    line: str
+    spectrum: str
+    speed: float
+    output_rate: float = 200.0
+
+
+SCENARIOS = {
+    "paper-straight": Scenario("paper-straight", "paper-straight", "fra5", 90.0 / 3.6),
+    "paper-curve": Scenario("paper-curve", "paper-r800", "fra5", 90.0 / 3.6),
+}
+
+
+def scenario_names() -> list[str]:
+    """Names accepted by :func:`run_scenario`."""
+    return sorted(SCENARIOS)
+
+
+def get_scenario(name: str) -> Scenario:
+    try:
+        return SCENARIOS[name]
+    except KeyError:
+        raise InputError("scenario", name, f"one of {scenario_names()}") from None
+
+
+def scaled_line(line: Line, scale: float) -> Line:
+    """The line with every section length multiplied by ``scale`` (radius and
+    cant kept), for short test runs."""
+    if not (0.0 < scale <= 1.0):
+        raise InputError("length_scale", scale, "(0, 1]")
+    if scale == 1.0:
+        return line
+    sections = []
+    for s in line.sections:
+        if isinstance(s, Straight):
+            sections.append(Straight(s.length * scale))
+        elif isinstance(s, Transition):
+            sections.append(Transition(s.length * scale))
+        elif isinstance(s, Circular):
+            sections.append(Circular(s.length * scale, s.radius, s.superelevation, s.direction))
+        else:  # pragma: no cover - future section types
+            raise InputError("line", type(s).__name__, "Straight/Transition/Circular sections")
+    return Line(tuple(sections), gauge=line.gauge, rail_spacing=line.rail_spacing,
+                name=f"{line.name} x{scale:g}")
+
+
+def scenario_inputs(name: str, *, seed=1, length_scale: float = 1.0):
+    """(scenario, line, irregularity) of a named scenario."""
+    sc = get_scenario(name)
+    line = scaled_line(presets.get(sc.line), length_scale)
+    irregularity = synthesize(sc.spectrum, line.length, seed)
+    return sc, line, irregularity
+
+
+def run_scenario(
+    name: str, wheel=None, rail=None, *, speed: float | None = None, seed=1,
+    wagon: WagonParameters | None = None, length_scale: float = 1.0,
+    distance: float | None = None, contact=None, **kwargs,
+) -> SimulationResult:
+    """Run a named scenario with the given wheel and rail profiles.
+
+    Parameters
+    ----------
+    name : "paper-straight" or "paper-curve".
+    wheel, rail : profiles (or lists per wheelset); ignored with ``contact``.
+    speed : override of the scenario speed [m/s].
+    seed : irregularity seed (int or numpy Generator).
+    wagon : WagonParameters (default: the paper's wagon).
+    length_scale : shorten every section of the line (tests), (0, 1].
+    distance : record only this distance [m] from the start.
+    contact : pre-built contact data (:func:`treadopt.vehicle.wagon_contact`).
+    **kwargs : passed to :func:`treadopt.vehicle.simulate`.
+    """
+    sc, line, irregularity = scenario_inputs(name, seed=seed, length_scale=length_scale)
+    result = simulate(
+        wagon, wheel, rail, line, irregularity, sc.speed if speed is None else speed,
+        distance=distance, output_rate=kwargs.pop("output_rate", sc.output_rate),
+        contact=contact, **kwargs,
+    )
+    result.info["scenario"] = name
+    result.info["seed"] = str(seed)
+    return result

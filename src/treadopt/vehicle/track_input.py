@@ -1,0 +1,182 @@
+"""Sampling of the line and the irregularity onto the model's distance grid.
+
+The numba model reads one row per grid point of the car-centre distance:
+for every station (car centre, bogie centres, wheelsets) the curvature, its
+rate and the track roll angle with its first two derivatives; for every
+parent -> child pair of stations the lateral offset ``e`` of the child's
+track frame origin in the parent's frame (exact plan geometry, i.e. the
+versine of the chord), the relative track roll (twist) and the relative
+heading, with their distance derivatives; for every wheelset the four rail
+irregularities and their derivatives (cubic spline of the input samples).
+
+The track roll angle here is the right-handed rotation about the running
+direction (positive lifts the left rail), i.e. ``-Line.cant_angle``.
+Outside the line the track continues straight and level; the irregularity is
+faded in before its first sample and out after its last with a raised-cosine
+ramp of ``taper`` metres (the lead-in run that settles the wagon uses it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from treadopt.vehicle.layout import (
+    N_STATIONS,
+    N_TI,
+    N_TP,
+    N_TRK,
+    N_TS,
+    TI_YL,
+    TI_YR,
+    TI_ZL,
+    TI_ZR,
+    TP_DDH,
+    TP_DDTH,
+    TP_DE,
+    TP_DH,
+    TP_DTH,
+    TP_E,
+    TRK_IRR0,
+    TRK_PAIR0,
+    TS_DDTHETA,
+    TS_DKAPPA,
+    TS_DTHETA,
+    TS_KAPPA,
+    TS_THETA,
+)
+
+
+def station_offsets(half_bogie_distance: float, half_wheelbase: float) -> np.ndarray:
+    """Longitudinal offsets [m] of the 7 stations from the car centre (forward +)."""
+    lc, lt = half_bogie_distance, half_wheelbase
+    return np.array([0.0, lc, -lc, lc + lt, lc - lt, -lc + lt, -lc - lt])
+
+
+#: (parent station, child station) of each pair (layout: car->bogie j, bogie j->wheelset).
+PAIRS = ((0, 1), (0, 2), (1, 3), (1, 4), (2, 5), (2, 6))
+
+
+def _line_values(line, x: np.ndarray):
+    """Curvature, curvature rate, roll angle and its rate at x (straight outside)."""
+    inside = (x >= 0.0) & (x <= line.length)
+    xc = np.clip(x, 0.0, line.length)
+    kappa = np.where(inside, line.curvature(xc), 0.0)
+    dkappa = np.where(inside, line.curvature_rate(xc), 0.0)
+    theta = np.where(inside, -np.asarray(line.cant_angle(xc)), 0.0)
+    dtheta = np.where(inside, -np.asarray(line.cant_angle_rate(xc)), 0.0)
+    heading = np.where(inside, line.heading(xc), 0.0)
+    # beyond the end the heading stays at its end value (straight exit)
+    heading = np.where(x > line.length, line.heading(line.length), heading)
+    return kappa, dkappa, theta, dtheta, heading
+
+
+def _plan_coordinates(line, x_lo: float, x_hi: float, step: float):
+    """Grid and plan coordinates (E, N) and heading by trapezoidal integration."""
+    n = int(np.ceil((x_hi - x_lo) / step)) + 1
+    xs = np.linspace(x_lo, x_hi, n)
+    _, _, _, _, heading = _line_values(line, xs)
+    dx = np.diff(xs)
+    east = np.concatenate(([0.0], np.cumsum(0.5 * dx * (np.cos(heading[1:]) + np.cos(heading[:-1])))))
+    north = np.concatenate(([0.0], np.cumsum(0.5 * dx * (np.sin(heading[1:]) + np.sin(heading[:-1])))))
+    return xs, east, north, heading
+
+
+def _taper(x: np.ndarray, x0: float, x1: float, taper: float) -> np.ndarray:
+    """Weight 1 on [x0, x1], raised-cosine ramps of length ``taper`` outside."""
+    w = np.ones_like(x)
+    lo = x < x0
+    w[lo] = np.where(x[lo] < x0 - taper, 0.0, 0.5 - 0.5 * np.cos(np.pi * (x[lo] - (x0 - taper)) / taper))
+    hi = x > x1
+    w[hi] = np.where(x[hi] > x1 + taper, 0.0, 0.5 + 0.5 * np.cos(np.pi * (x[hi] - x1) / taper))
+    return w
+
+
+def _irregularity_channels(irregularity, xq: np.ndarray, taper: float):
+    """(values, derivatives) of the 4 rail channels at xq, faded out beyond the data.
+
+    Beyond each end of the data the channel is continued by point reflection
+    about its end value (r(x0 - u) = 2 r(x0) - r(x0 + u), which keeps value
+    and slope continuous, so the wheels see no kink) and multiplied by a
+    raised-cosine weight falling from 1 to 0 over ``taper`` metres.
+    """
+    x = irregularity.x
+    x0, x1 = float(x[0]), float(x[-1])
+    taper = min(taper, 0.5 * (x1 - x0))
+    chans = (irregularity.lateral_left, irregularity.lateral_right,
+             irregularity.vertical_left, irregularity.vertical_right)
+    w = _taper(xq, x0, x1, taper)
+    dw = np.zeros_like(xq)
+    lo = (xq < x0) & (xq > x0 - taper)
+    dw[lo] = 0.5 * np.pi / taper * np.sin(np.pi * (xq[lo] - (x0 - taper)) / taper)
+    hi = (xq > x1) & (xq < x1 + taper)
+    dw[hi] = -0.5 * np.pi / taper * np.sin(np.pi * (xq[hi] - x1) / taper)
+    before = xq < x0
+    after = xq > x1
+    xr = np.where(before, 2 * x0 - xq, np.where(after, 2 * x1 - xq, xq))
+    xr = np.clip(xr, x0, x1)
+    vals = []
+    ders = []
+    for c in chans:
+        spline = CubicSpline(x, c)
+        v = spline(xr)
+        d = spline(xr, 1)
+        v = np.where(before, 2.0 * c[0] - v, np.where(after, 2.0 * c[-1] - v, v))
+        vals.append(w * v)
+        ders.append(w * d + dw * v)
+    return vals, ders
+
+
+def sample_track(line, irregularity, offsets: np.ndarray, x_start: float, x_end: float,
+                 dx: float = 0.05, taper: float = 20.0) -> np.ndarray:
+    """Track array (n_grid, N_TRK) on the car-centre grid x_start .. x_end.
+
+    Parameters
+    ----------
+    line : treadopt.track.Line
+    irregularity : treadopt.track.TrackIrregularity
+    offsets : (7,) station offsets from the car centre [m]
+    x_start, x_end : car-centre distance range [m] (may extend beyond the line)
+    dx : grid step [m]
+    taper : fade length of the irregularity outside its data [m]
+    """
+    n = int(np.ceil((x_end - x_start) / dx)) + 2
+    xg = x_start + dx * np.arange(n)
+    trk = np.zeros((n, N_TRK))
+    for st in range(N_STATIONS):
+        xs = xg + offsets[st]
+        kappa, dkappa, theta, dtheta, _ = _line_values(line, xs)
+        c = N_TS * st
+        trk[:, c + TS_KAPPA] = kappa
+        trk[:, c + TS_DKAPPA] = dkappa
+        trk[:, c + TS_THETA] = theta
+        trk[:, c + TS_DTHETA] = dtheta
+        trk[:, c + TS_DDTHETA] = np.gradient(dtheta, dx)
+    # plan geometry for the pair offsets
+    margin = np.abs(offsets).max() + 1.0
+    xp, east, north, heading = _plan_coordinates(line, x_start - margin, x_end + margin, 0.02)
+    for p, (a, b) in enumerate(PAIRS):
+        xa = xg + offsets[a]
+        xb = xg + offsets[b]
+        ea, na, ha = np.interp(xa, xp, east), np.interp(xa, xp, north), np.interp(xa, xp, heading)
+        eb, nb, hb = np.interp(xb, xp, east), np.interp(xb, xp, north), np.interp(xb, xp, heading)
+        e = -np.sin(ha) * (eb - ea) + np.cos(ha) * (nb - na)
+        _, _, tha, _, _ = _line_values(line, xa)
+        _, _, thb, _, _ = _line_values(line, xb)
+        c = TRK_PAIR0 + N_TP * p
+        trk[:, c + TP_E] = e
+        trk[:, c + TP_DE] = np.gradient(e, dx)
+        trk[:, c + TP_DTH] = thb - tha
+        trk[:, c + TP_DDTH] = np.gradient(thb - tha, dx)
+        trk[:, c + TP_DH] = hb - ha
+        trk[:, c + TP_DDH] = np.gradient(hb - ha, dx)
+    for w in range(4):
+        vals, ders = _irregularity_channels(irregularity, xg + offsets[3 + w], taper)
+        c = TRK_IRR0 + N_TI * w
+        for k, col in enumerate((TI_YL, TI_YR, TI_ZL, TI_ZR)):
+            trk[:, c + col] = vals[k]
+            trk[:, c + 4 + col] = ders[k]
+    return np.ascontiguousarray(trk)
+
+
+__all__ = ["PAIRS", "sample_track", "station_offsets"]

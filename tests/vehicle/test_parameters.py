@@ -1,0 +1,91 @@
+"""Wagon parameters: paper defaults, derived loads, validation, TOML overrides."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from treadopt.errors import ConfigError, InputError
+from treadopt.vehicle import WagonParameters, load_wagon, save_wagon
+from treadopt.vehicle.model import static_loads
+
+
+def test_defaults_are_the_papers_table_2():
+    w = WagonParameters()
+    # paper Table 2
+    assert w.carbody_mass == 17500.0
+    assert w.sideframe_mass == 373.5
+    assert w.bolster_mass == 373.5
+    assert w.wheelset_mass == 1154.0
+    assert w.bogie_centre_distance == 11.7
+    assert w.spring_span == 1.956
+    assert w.cross_bracing_stiffness == 14.8e6
+    assert w.wheelbase == 1.75
+    assert w.wheel_radius == 0.42
+
+
+def test_total_mass_and_axle_load_match_handbook():
+    w = WagonParameters()
+    # handbook dynamics.md §2.2: 24 357 kg, P0 = 59.74 kN per axle
+    assert w.total_mass == pytest.approx(24357.0)
+    assert 2 * w.static_wheel_load == pytest.approx(59.74e3, rel=1e-3)
+
+
+def test_static_load_path_balances_the_weight():
+    w = WagonParameters()
+    loads = static_loads(w)
+    g = w.gravity
+    # computed: per bogie the plate (2 rim points) and 2 bearings carry half the body
+    assert 2 * loads.centre_plate + 2 * loads.side_bearing == pytest.approx(
+        0.5 * w.carbody_mass * g)
+    # computed: 8 wheels carry the whole wagon
+    assert 8 * loads.wheel == pytest.approx(w.total_mass * g)
+
+
+@pytest.mark.parametrize("name, value", [
+    ("carbody_mass", -1.0), ("wheelset_mass", 0.0), ("spring_vertical_stiffness", -5.0),
+    ("primary_lateral_clearance", 0.5), ("wedge_friction", 0.9), ("poisson_ratio", 0.6),
+])
+def test_impossible_values_raise_input_error_naming_the_parameter(name, value):
+    with pytest.raises(InputError) as info:
+        WagonParameters(**{name: value})
+    assert info.value.name == name
+    assert name in str(info.value)
+
+
+def test_wedge_that_would_lock_is_rejected():
+    # handbook §4.3: compression normal force Fs/(tan(beta) - mu) needs mu < tan(beta)
+    with pytest.raises(InputError, match="wedge_friction"):
+        WagonParameters(wedge_angle=math.radians(15.0), wedge_friction=0.3)
+
+
+def test_toml_overrides_grouped_mm_and_deg(tmp_path):
+    f = tmp_path / "wagon.toml"
+    f.write_text("wheelbase_mm = 1830\n[carbody]\nmass = 20000.0\n"
+                 "[wedge]\nangle_deg = 35.0\n")
+    w = load_wagon(f)
+    assert w.carbody_mass == 20000.0
+    assert w.wedge_angle == pytest.approx(math.radians(35.0))
+    assert w.wheelbase == pytest.approx(1.83)
+    assert w.bolster_mass == 373.5  # untouched default (paper Table 2)
+
+
+def test_toml_unknown_key_is_a_config_error(tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text("carbody_mas = 1.0\n")
+    with pytest.raises(ConfigError, match="carbody_mas"):
+        load_wagon(f)
+
+
+def test_toml_bad_value_names_the_parameter(tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text("[primary]\nlateral_clearance_mm = 300\n")
+    with pytest.raises(InputError, match="primary_lateral_clearance"):
+        load_wagon(f)
+
+
+def test_save_and_load_round_trip(tmp_path):
+    w = WagonParameters(carbody_mass=21000.0, side_bearing_preload=5e3)
+    path = save_wagon(w, tmp_path / "out" / "w.toml")
+    assert load_wagon(path) == w
