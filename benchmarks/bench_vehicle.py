@@ -5,7 +5,8 @@ Runs LM/CN60 on the paper's two scenarios (paper-straight 600 m, paper-curve
 the real-time factor (simulated s / wall s, lead-in included), the peak
 memory, the paper's indices (raw maxima and, if ``treadopt.assess`` is
 importable, the paper's processed f1..f5), and a step-convergence study of
-the maxima of Q, P and wheelset lateral acceleration.
+the raw maxima of Q, P and wheelset lateral acceleration (chaotic over the
+full runs; the processed statistics are in bench_vehicle_convergence.py).
 
     python benchmarks/bench_vehicle.py [--no-convergence] [--wheel LM]
 
@@ -94,10 +95,12 @@ def main() -> None:
 
     if args.no_convergence:
         return
-    print("step convergence (maxima of Q, P, ws lateral acceleration):")
+    print("step convergence (raw maxima of Q, P, ws lateral acceleration; processed maxima "
+          "and RMS: benchmarks/bench_vehicle_convergence.py):")
+    h0 = results["paper-straight"].info["step_s"]
     for name in ("paper-straight", "paper-curve"):
         ref = None
-        for step in (1e-3, 5e-4, 2.5e-4):
+        for step in (h0, h0 / 2, h0 / 4):
             r = run_scenario(name, contact=contact, seed=args.seed, step=step)
             m = _maxima(r) if r.time.size else np.full(3, np.nan)
             line = (f"  {name:15s} h {step * 1e3:.4f} ms: {r.status:8s} Q {m[0] / 1e3:7.2f} kN "

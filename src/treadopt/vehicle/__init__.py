@@ -8,6 +8,8 @@ returns a ``SimulationResult``; ``run_scenario`` runs the paper's scenarios;
 docs/vehicle-model.md.
 """
 
+# first: importing it drops numba caches compiled from older sources
+import treadopt.vehicle._numba_cache  # noqa: F401
 from treadopt.vehicle.config import load_wagon, save_wagon
 from treadopt.vehicle.contact_data import (
     WheelsetContact,

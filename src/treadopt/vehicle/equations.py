@@ -86,6 +86,7 @@ from treadopt.vehicle.layout import (
     P_KWZ,
     P_LC,
     P_LCB,
+    P_LPEND,
     P_LT,
     P_MUCP,
     P_MUP,
@@ -392,11 +393,28 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, vals, ra
                     f_el = 0.0
                 iu = U_PRIM0 + 2 * (4 * j + 2 * k + s)
                 tx = par[P_KPX] * (d_x - U[iu])
-                ty = par[P_KPY] * (d_y - U[iu + 1])
-                tx, ty, sat = clip2(tx, ty, par[P_MUP] * f_el)
-                dU[iu], dU[iu + 1] = slip_rate2(tx, ty, par[P_KPX], par[P_KPY], dd_x, dd_y, sat)
-                Unew[iu] = d_x - tx / par[P_KPX]
-                Unew[iu + 1] = d_y - ty / par[P_KPY]
+                if par[P_LPEND] > 0.0:
+                    # side-frame pendulum: gravitational stiffness box load /
+                    # pendulum length (no slider); adapter friction longitudinal
+                    ty = f_el / par[P_LPEND] * d_y
+                    fmax = par[P_MUP] * f_el
+                    sat = False
+                    if tx > fmax:
+                        tx = fmax
+                        sat = True
+                    elif tx < -fmax:
+                        tx = -fmax
+                        sat = True
+                    dU[iu], dU[iu + 1] = slip_rate2(tx, 0.0, par[P_KPX], 1.0, dd_x, 0.0, sat)
+                    Unew[iu] = d_x - tx / par[P_KPX]
+                    Unew[iu + 1] = 0.0
+                else:
+                    ty = par[P_KPY] * (d_y - U[iu + 1])
+                    tx, ty, sat = clip2(tx, ty, par[P_MUP] * f_el)
+                    dU[iu], dU[iu + 1] = slip_rate2(tx, ty, par[P_KPX], par[P_KPY], dd_x, dd_y,
+                                                    sat)
+                    Unew[iu] = d_x - tx / par[P_KPX]
+                    Unew[iu + 1] = d_y - ty / par[P_KPY]
                 tx -= stop_force(d_x, par[P_GPX], par[P_KPS])
                 ty -= stop_force(d_y, par[P_GPY], par[P_KPS])
                 add_force(gf, q, ws, 0.0, yn, 0.0, tx, ty, -fpz)

@@ -97,6 +97,7 @@ from treadopt.vehicle.layout import (
     P_LAW,
     P_LC,
     P_LCB,
+    P_LPEND,
     P_LT,
     P_MB,
     P_MC,
@@ -253,6 +254,7 @@ def pack_parameters(wagon: WagonParameters, speed: float, creep_law: int,
     p[P_GPX] = w.primary_longitudinal_clearance
     p[P_GPY] = w.primary_lateral_clearance
     p[P_KPS] = w.primary_stop_stiffness
+    p[P_LPEND] = w.sideframe_pendulum_length
     lcb = w.cross_bracing_half_length
     dj = 0.5 * w.journal_span
     # shear stiffness K of the X brace: K = 2 k_bar (l/L_half)^2 (computed)

@@ -126,6 +126,12 @@ class WagonParameters:
     primary_longitudinal_clearance: float = _p(0.002, "m", 0.0, 0.02, _ASSUME)
     primary_lateral_clearance: float = _p(0.005, "m", 0.0, 0.03, _ASSUME)
     primary_stop_stiffness: float = _pos(5.0e7, "N/m", 1e10, _ASSUME)
+    sideframe_pendulum_length: float = _p(
+        0.0, "m", 0.0, 1.0,
+        "side-frame lateral pendulum (gravitational stiffness box load / length per box) "
+        "instead of the lateral adapter stick; 0 = off (elasto-slip adapter); the "
+        "lateral clearance stop then limits the swing; length an estimate (docs §7)",
+    )
 
     # --- cross-bracing -------------------------------------------------------
     cross_bracing_stiffness: float = _pos(14.8e6, "N/m", 1e9, _PAPER + " (shear stiffness)")
@@ -199,6 +205,11 @@ class WagonParameters:
                 "wedge_spring_stiffness", self.wedge_spring_stiffness,
                 f"< spring_vertical_stiffness = {self.spring_vertical_stiffness}",
                 "wedge springs are part of the spring nest",
+            )
+        if 0.0 < self.sideframe_pendulum_length < 0.05:
+            raise InputError(
+                "sideframe_pendulum_length", self.sideframe_pendulum_length,
+                "0 (off) or [0.05, 1.0] m", "a shorter pendulum is not a side frame",
             )
         if self.cross_bracing_half_length >= 0.5 * self.wheelbase:
             raise InputError(

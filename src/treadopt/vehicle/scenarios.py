@@ -6,15 +6,29 @@
   FRA class 5 irregularity, 90 km/h.
 
 Both sample at 200 Hz.  The irregularity is ``treadopt.track.synthesize``
-of the ``"fra5"`` spectrum over the line length with the given seed.
+of the ``"fra5"`` spectrum over the line length with the given seed, all four
+channels (vertical profile, cross-level, alignment and gauge; the gauge
+spectrum equals the cross-level one in the Chinese form of handbook
+dynamics.md §1.1).  ``gauge_irregularity=False`` drops the gauge channel
+(both rails then follow the alignment laterally), for the comparison of
+docs/vehicle-model.md §7; the default keeps the handbook form.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from treadopt.errors import InputError
-from treadopt.track import Circular, Line, Straight, Transition, presets, synthesize
+from treadopt.track import (
+    Circular,
+    Line,
+    Straight,
+    TrackIrregularity,
+    Transition,
+    presets,
+    synthesize,
+)
 from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.result import SimulationResult
 from treadopt.vehicle.simulate import simulate
@@ -70,18 +84,31 @@ def scaled_line(line: Line, scale: float) -> Line:
                 name=f"{line.name} x{scale:g}")
 
 
-def scenario_inputs(name: str, *, seed=1, length_scale: float = 1.0):
+def without_gauge(irregularity: TrackIrregularity) -> TrackIrregularity:
+    """The irregularity with its gauge channel removed (both rails laterally at
+    the alignment (y_L + y_R)/2; vertical channels unchanged)."""
+    mean = 0.5 * (irregularity.lateral_left + irregularity.lateral_right)
+    return dataclasses.replace(irregularity, lateral_left=mean.copy(), lateral_right=mean.copy(),
+                               name=f"{irregularity.name} (no gauge)")
+
+
+def scenario_inputs(name: str, *, seed=1, length_scale: float = 1.0,
+                    gauge_irregularity: bool = True):
     """(scenario, line, irregularity) of a named scenario."""
     sc = get_scenario(name)
     line = scaled_line(presets.get(sc.line), length_scale)
     irregularity = synthesize(sc.spectrum, line.length, seed)
+    if not isinstance(gauge_irregularity, bool):
+        raise InputError("gauge_irregularity", gauge_irregularity, "True or False")
+    if not gauge_irregularity:
+        irregularity = without_gauge(irregularity)
     return sc, line, irregularity
 
 
 def run_scenario(
     name: str, wheel=None, rail=None, *, speed: float | None = None, seed=1,
     wagon: WagonParameters | None = None, length_scale: float = 1.0,
-    distance: float | None = None, contact=None, **kwargs,
+    distance: float | None = None, contact=None, gauge_irregularity: bool = True, **kwargs,
 ) -> SimulationResult:
     """Run a named scenario with the given wheel and rail profiles.
 
@@ -95,9 +122,11 @@ def run_scenario(
     length_scale : shorten every section of the line (tests), (0, 1].
     distance : record only this distance [m] from the start.
     contact : pre-built contact data (:func:`treadopt.vehicle.wagon_contact`).
+    gauge_irregularity : apply the gauge channel of the spectrum (default True).
     **kwargs : passed to :func:`treadopt.vehicle.simulate`.
     """
-    sc, line, irregularity = scenario_inputs(name, seed=seed, length_scale=length_scale)
+    sc, line, irregularity = scenario_inputs(name, seed=seed, length_scale=length_scale,
+                                             gauge_irregularity=gauge_irregularity)
     result = simulate(
         wagon, wheel, rail, line, irregularity, sc.speed if speed is None else speed,
         distance=distance, output_rate=kwargs.pop("output_rate", sc.output_rate),
@@ -105,4 +134,5 @@ def run_scenario(
     )
     result.info["scenario"] = name
     result.info["seed"] = str(seed)
+    result.info["gauge_irregularity"] = str(gauge_irregularity)
     return result

@@ -43,10 +43,13 @@ from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.result import SimulationResult
 from treadopt.vehicle.track_input import sample_track, station_offsets
 
-#: Largest integration step [s] (docs/vehicle-model.md, convergence study).
-MAX_STEP = 1.0e-3
-#: |h lambda| kept for the stiffest creep mode: half RK4's real-axis limit 2.78.
-CREEP_STEP_FACTOR = 1.4
+#: Largest integration step [s] (docs/vehicle-model.md §5, convergence study:
+#: at 1 ms the GB/T 5599 maxima of the first 150 m of paper-straight are still
+#: 2-3 % off, at 0.5 ms < 0.6 %).
+MAX_STEP = 5.0e-4
+#: |h lambda| kept for the stiffest creep mode: a quarter of RK4's real-axis
+#: limit 2.78 (at half the limit the creep-mode truncation error was ~2 %).
+CREEP_STEP_FACTOR = 0.7
 #: Grid step of the sampled track [m].
 TRACK_DX = 0.05
 #: Largest speed accepted [m/s] (500 km/h); beyond it the model is meaningless.
@@ -93,8 +96,8 @@ def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: floa
 
     The spin perturbation of a wheelset under longitudinal creep decays at
     2 f11 r0^2 / (I_y V) and its lateral motion at 2 f22 / (m V) (1/s; f at
-    the static wheel load): h = min(MAX_STEP, 1.4 / lambda_max), half the RK4
-    real-axis stability limit.
+    the static wheel load): h = min(MAX_STEP, 0.7 / lambda_max), a quarter of
+    the RK4 real-axis stability limit (accuracy, not stability, sets it).
 
     References
     ----------

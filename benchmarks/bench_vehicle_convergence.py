@@ -1,0 +1,112 @@
+"""Step-halving study of the wagon model on the full paper scenarios (prints figures).
+
+For LM/CN60 (seed 1) on paper-straight (600 m) and paper-curve (1300 m) at
+the steps 1, 0.5 (the default) and 0.25 ms (``--steps``), prints for each step the raw
+maxima, the processed maxima (GB/T 5599-2019 as read in handbook dynamics.md
+§2.2: 2 m blocks, 99.85 % percentile; EN 14363: 20 Hz low-pass, 2 m sliding
+mean, 99.85 %) and the RMS values of Q, P, wheelset lateral acceleration, Q/P,
+ΔP/P and axle lateral force H, and the relative change when the step halves.
+It also prints the share of the acceleration power above 20 Hz (numerical
+noise check) and the Sperling indices.
+
+    python benchmarks/bench_vehicle_convergence.py [--scenario paper-straight] [--distance M]
+        [--steps 1e-3,5e-4,2.5e-4]
+
+Acceptance (docs/vehicle-model.md §5): the processed maxima and the RMS
+values change by < 1 % when the step halves; raw single-sample maxima of
+flange impacts on rigid rails are reported, not required to converge.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from treadopt.assess.ride import ride_index_from_result
+from treadopt.assess.signals import EN14363, GBT5599
+from treadopt.profiles import library
+from treadopt.vehicle import run_scenario, wagon_contact
+
+QUANTITIES = ("Q", "P", "ws_acc", "Q/P", "dP/P", "H")
+
+
+def signals(result) -> dict[str, tuple[np.ndarray, bool]]:
+    """(n, k) signals of the assessed quantities and whether each is signed."""
+    ch = result.channels
+    n = result.time.size
+    q, p = ch["wheel_lateral_force"], ch["wheel_vertical_force"]
+    p0 = result.static_wheel_load[None]
+    return {
+        "Q": (q.reshape(n, -1), True),
+        "P": (p.reshape(n, -1), False),
+        "ws_acc": (ch["wheelset_lateral_acceleration"], True),
+        "Q/P": ((q / np.maximum(p, 1.0)).reshape(n, -1), True),
+        "dP/P": (((p0 - p) / p0).reshape(n, -1), False),
+        "H": (q[:, :, 0] - q[:, :, 1], True),
+    }
+
+
+def statistics(result) -> dict[str, np.ndarray]:
+    """Raw max, GB/T 5599 and EN 14363 processed maxima, RMS of each quantity."""
+    out = {}
+    fs, d = result.sample_rate, result.distance
+    for name, (x, signed) in signals(result).items():
+        raw = np.abs(x).max() if signed else x.max()
+        gbt = GBT5599.statistic(x, fs, d, signed=signed).max()
+        en = EN14363.statistic(x, fs, d, signed=signed).max()
+        rms = np.sqrt(((x - x.mean(axis=0)) ** 2).mean(axis=0)).max()
+        out[name] = np.array([raw, gbt, en, rms])
+    return out
+
+
+def high_frequency_share(x: np.ndarray, fs: float, f_hz: float = 20.0) -> float:
+    """Share of the signal power (mean removed) above ``f_hz`` [Hz]."""
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    power = np.abs(np.fft.rfft(x)) ** 2
+    freq = np.fft.rfftfreq(x.size, 1.0 / fs)
+    return float(power[freq > f_hz].sum() / power.sum())
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--scenario", action="append")
+    parser.add_argument("--distance", type=float, default=None)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--steps", default="1e-3,5e-4,2.5e-4",
+                        help="comma-separated steps [s] (the default step is 5e-4)")
+    args = parser.parse_args()
+    steps = [float(v) for v in args.steps.split(",")]
+    names = args.scenario or ["paper-straight", "paper-curve"]
+    contact = wagon_contact(library.get("LM"), library.get("CN60"))
+    for name in names:
+        print(f"== {name} (distance {args.distance or 'full'}), columns raw max | GB/T 5599 "
+              "| EN 14363 | RMS; change = coarse/fine - 1")
+        prev = None
+        for step in steps:
+            r = run_scenario(name, contact=contact, seed=args.seed, distance=args.distance,
+                             step=step)
+            h = r.info["step_s"]
+            stats = statistics(r)
+            ch = r.channels
+            hf = [high_frequency_share(ch[c][:, 0], r.sample_rate)
+                  for c in ("carbody_lateral_acceleration", "carbody_vertical_acceleration",
+                            "wheelset_lateral_acceleration")]
+            extra = ""
+            if r.time[-1] > 5.0:
+                extra = (f" W lat {ride_index_from_result(r, 'lateral'):.3f}"
+                         f" vert {ride_index_from_result(r, 'vertical'):.3f}")
+            print(f" h = {h * 1e3:.3f} ms, status {r.status}; power > 20 Hz: car body lat "
+                  f"{hf[0]:.4f} vert {hf[1]:.4f}, wheelset lat {hf[2]:.4f};{extra}")
+            for q in QUANTITIES:
+                v = stats[q]
+                line = f"   {q:7s} " + " ".join(f"{x:11.4g}" for x in v)
+                if prev is not None:
+                    rel = (prev[q] / v - 1.0) * 100.0
+                    line += "   change % " + " ".join(f"{x:+7.2f}" for x in rel)
+                print(line)
+            prev = stats
+
+
+if __name__ == "__main__":
+    main()
