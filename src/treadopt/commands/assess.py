@@ -1,0 +1,227 @@
+"""``treadopt assess``, ``treadopt hunting``, ``treadopt conicity-study``.
+
+Dynamic assessment of a wheel/rail pair on the paper's two scenarios
+(GB/T 5599-2019 / UIC 518 table and the paper's objective), the nonlinear
+critical hunting speed, and the optimal-conicity study (Figs. 3-4, Z1/Z2).
+Speeds are km/h and lengths mm at this boundary only.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from treadopt.assess._io import json_safe
+from treadopt.assess.conicity_study import (
+    PAPER_CONICITY_RANGE,
+    PAPER_N_TREADS,
+    ConicityStudyResult,
+    conicity_curve,
+    run_conicity_study,
+)
+from treadopt.assess.hunting import HuntingResult, critical_speed
+from treadopt.assess.scenarios import PaperScenarios, assess_profile
+from treadopt.commands._common import console, print_json, user_errors
+from treadopt.errors import InputError
+from treadopt.profiles import library
+
+STUDY_JSON = "conicity_study.json"
+FIG3_PNG = "fig3_conicity.png"
+FIG4_PNG = "fig4_critical_speed.png"
+FIG3_CONICITIES = (0.032, 0.05, 0.107, 0.16)
+
+
+def _progress() -> Progress:
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed:.0f}/{task.total:.0f}"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+    )
+
+
+def _expected_trials(v_min: float, v_max: float, tol: float, per_round: int) -> int:
+    rounds = int(np.ceil(np.log((v_max - v_min) / tol) / np.log(per_round + 1)))
+    return 2 + max(0, rounds) * per_round
+
+
+def _hunting_dict(res: HuntingResult) -> dict:
+    d = res.to_dict()
+    d["evidence_kmh"] = json_safe(
+        [
+            {"speed_kmh": e.speed * 3.6, "verdict": e.verdict, "amplitude_mm": e.amplitude * 1e3}
+            for e in res.evidence
+        ]
+    )
+    return d
+
+
+class _StudySpeed:
+    """Picklable ``wheel -> HuntingResult`` for the conicity study."""
+
+    def __init__(self, rail, v_min, v_max, tol, excited, ideal, seed):
+        self.rail, self.v_min, self.v_max, self.tol = rail, v_min, v_max, tol
+        self.excited, self.ideal, self.seed = excited, ideal, seed
+
+    def __call__(self, wheel) -> HuntingResult:
+        return critical_speed(
+            wheel, self.rail, None, self.v_min, self.v_max, self.tol,
+            self.excited, self.ideal, self.seed,
+        )  # fmt: skip
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``assess``, ``hunting`` and ``conicity-study`` commands to ``app``."""
+
+    @app.command("assess")
+    def assess_cmd(
+        wheel: Annotated[str, typer.Option("--wheel", help="Wheel profile name.")] = "LM",
+        rail: Annotated[str, typer.Option("--rail", help="Rail profile name.")] = "CN60",
+        speed_kmh: Annotated[float, typer.Option("--speed-kmh", help="Speed [km/h].")] = 90.0,
+        seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
+        processing: Annotated[
+            str, typer.Option("--processing", help="gbt5599 | en14363 | raw.")
+        ] = "gbt5599",
+        out: Annotated[
+            Path | None, typer.Option("--out", help="Also save the assessment as JSON here.")
+        ] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
+    ) -> None:
+        """Assess a wheel/rail pair on the paper's straight and R800 runs (GB/T 5599-2019)."""
+        with user_errors():
+            sc = PaperScenarios(speed=speed_kmh / 3.6, seed=seed)
+            with _progress() as bar:
+                tasks = {
+                    n: bar.add_task(f"simulating {n}", total=1.0) for n in ("straight", "curve")
+                }
+                result = assess_profile(
+                    wheel, rail, scenarios=sc, processing=processing,
+                    progress=lambda name, f: bar.update(tasks[name], completed=f),
+                )  # fmt: skip
+            if out is not None:
+                result.save_json(out)
+            if as_json:
+                print_json(result.to_dict())
+            else:
+                console.print(result.rich_table())
+
+    @app.command("hunting")
+    def hunting_cmd(
+        wheel: Annotated[str, typer.Option("--wheel", help="Wheel profile name.")] = "LM",
+        rail: Annotated[str, typer.Option("--rail", help="Rail profile name.")] = "CN60",
+        speed_min_kmh: Annotated[float, typer.Option("--speed-min-kmh")] = 60.0,
+        speed_max_kmh: Annotated[float, typer.Option("--speed-max-kmh")] = 250.0,
+        tolerance_kmh: Annotated[float, typer.Option("--tolerance-kmh")] = 1.0,
+        excited_length: Annotated[
+            float, typer.Option("--excited-length-m", help="Excited track [m] (paper 800).")
+        ] = 800.0,
+        ideal_length: Annotated[
+            float, typer.Option("--ideal-length-m", help="Ideal track after it [m].")
+        ] = 400.0,
+        seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
+        workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
+        as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
+    ) -> None:
+        """Nonlinear critical hunting speed (paper section 3 method, bisection)."""
+        with user_errors():
+            if workers < 1:
+                raise InputError("--workers", workers, ">= 1")
+            v0, v1, tol = speed_min_kmh / 3.6, speed_max_kmh / 3.6, tolerance_kmh / 3.6
+            if not 0 < v0 < v1:
+                raise InputError("--speed-min-kmh/--speed-max-kmh", (v0, v1), "0 < min < max")
+            with _progress() as bar:
+                task = bar.add_task("hunting runs", total=_expected_trials(v0, v1, tol, workers))
+                res = critical_speed(
+                    wheel, rail, None, v0, v1, tol, excited_length, ideal_length, seed,
+                    max_workers=workers, progress=lambda _t: bar.advance(task),
+                )  # fmt: skip
+            if as_json:
+                print_json(_hunting_dict(res))
+                return
+            table = Table(title=f"hunting runs {wheel} / {rail}")
+            for col in ("speed [km/h]", "verdict", "amplitude [mm]", "growth/cycle"):
+                table.add_column(col)
+            for e in sorted(res.evidence, key=lambda e: e.speed):
+                table.add_row(f"{e.speed * 3.6:.2f}", e.verdict, f"{e.amplitude * 1e3:.3f}",
+                              f"{e.growth_per_cycle:.3f}")  # fmt: skip
+            console.print(table)
+            note = "" if res.bound == "bracketed" else f" ({res.bound})"
+            typer.echo(f"critical speed: {res.critical_speed_kmh:.1f} km/h{note}")
+
+    @app.command("conicity-study")
+    def conicity_cmd(
+        rail: Annotated[str, typer.Option("--rail", help="Rail profile name.")] = "CN60",
+        out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("."),
+        n_treads: Annotated[int, typer.Option("--n-treads")] = PAPER_N_TREADS,
+        conicity_min: Annotated[float, typer.Option("--conicity-min")] = PAPER_CONICITY_RANGE[0],
+        conicity_max: Annotated[float, typer.Option("--conicity-max")] = PAPER_CONICITY_RANGE[1],
+        speed_min_kmh: Annotated[float, typer.Option("--speed-min-kmh")] = 60.0,
+        speed_max_kmh: Annotated[float, typer.Option("--speed-max-kmh")] = 250.0,
+        tolerance_kmh: Annotated[float, typer.Option("--tolerance-kmh")] = 1.0,
+        excited_length: Annotated[float, typer.Option("--excited-length-m")] = 800.0,
+        ideal_length: Annotated[float, typer.Option("--ideal-length-m")] = 400.0,
+        seed: Annotated[int, typer.Option("--seed")] = 1,
+        workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
+        as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
+    ) -> None:
+        """Optimal-conicity study: critical speed of conical treads (paper Figs. 3-4), Z1/Z2."""
+        from treadopt.report.assess_plots import plot_critical_speed_vs_conicity, save_png
+
+        with user_errors():
+            if n_treads < 3:
+                raise InputError("--n-treads", n_treads, ">= 3")
+            targets = np.linspace(conicity_min, conicity_max, n_treads)
+            fn = _StudySpeed(library.get(rail), speed_min_kmh / 3.6, speed_max_kmh / 3.6,
+                             tolerance_kmh / 3.6, excited_length, ideal_length, seed)  # fmt: skip
+            with _progress() as bar:
+                task = bar.add_task("conical treads", total=n_treads)
+                study = run_conicity_study(
+                    fn, targets, rail, max_workers=workers,
+                    progress=lambda _i, _r: bar.advance(task),
+                )  # fmt: skip
+            out.mkdir(parents=True, exist_ok=True)
+            study.save_json(out / STUDY_JSON)
+            save_png(plot_critical_speed_vs_conicity(study), out / FIG4_PNG)
+            save_png(_fig3(study, rail), out / FIG3_PNG)
+            if as_json:
+                print_json(study.to_dict())
+                return
+            _print_study(study)
+
+
+def _fig3(study: ConicityStudyResult, rail: str):
+    from treadopt.report.assess_plots import plot_conicity_curves
+
+    amplitudes = np.linspace(0.5e-3, 10e-3, 39)
+    # the treads the paper shows (0.032, 0.05, 0.107, 0.16) and the best one
+    shown = [int(np.argmin(np.abs(study.conicities - c))) for c in FIG3_CONICITIES]
+    picks = sorted({*shown, study.best_index})
+    curves = {
+        f"cone {study.conicities[k]:.3f}": conicity_curve(
+            library.conical_tread(study.slopes[k]), amplitudes, rail
+        )
+        for k in picks
+    }
+    return plot_conicity_curves(amplitudes, curves)
+
+
+def _print_study(study: ConicityStudyResult) -> None:
+    table = Table(title=f"conical treads on {study.rail}")
+    for col in ("slope", "conicity (3 mm)", "critical speed [km/h]", "bound"):
+        table.add_column(col)
+    for k in range(study.slopes.size):
+        mark = " *" if k == study.best_index else ""
+        table.add_row(f"{study.slopes[k]:.4f}", f"{study.conicities[k]:.4f}{mark}",
+                      f"{study.critical_speeds[k] * 3.6:.1f}", study.bounds[k])  # fmt: skip
+    console.print(table)
+    z1, z2 = study.z1, study.z2
+    typer.echo(f"best conicity: {study.best_conicity:.4f} (cone slope {study.best_slope:.4f})")
+    typer.echo(f"Z1 = ({z1[0] * 1e3:.3f}, {z1[1] * 1e3:.4f}) mm  (y = -3 mm, right wheel)")
+    typer.echo(f"Z2 = ({z2[0] * 1e3:.3f}, {z2[1] * 1e3:.4f}) mm  (y = +3 mm, right wheel)")

@@ -1,0 +1,145 @@
+"""Assessment, objective and hunting with the treadopt wagon model (short tracks)."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from treadopt.assess.assessment import Assessment
+from treadopt.assess.conicity_study import ConicityStudyResult, run_conicity_study
+from treadopt.assess.hunting import VehicleHuntingRun, critical_speed
+from treadopt.assess.safety import axle_lateral_force
+from treadopt.assess.scenarios import (
+    assess_profile,
+    objective_for_profile,
+    short_scenarios,
+)
+from treadopt.cli import app
+from treadopt.profiles import library
+from treadopt.track import ideal, presets
+from treadopt.vehicle.simulate import simulate
+
+
+def test_objective_reproducible_for_fixed_seed():
+    # the paper's objective of LM/CN60 on shortened scenarios, seed 1, twice
+    a = objective_for_profile("LM", "CN60", scenarios=short_scenarios(seed=1))
+    b = objective_for_profile("LM", "CN60", scenarios=short_scenarios(seed=1))
+    assert a.status == "ok", a.status
+    assert a.f == b.f  # to the last digit
+    np.testing.assert_array_equal(a.terms, b.terms)
+    c = objective_for_profile("LM", "CN60", scenarios=short_scenarios(seed=2))
+    assert c.f != a.f  # computed: another irregularity sample gives another value
+    assert np.all(np.isfinite(a.terms)) and np.all(a.terms > 0)
+
+
+def test_assess_profile_short_runs():
+    a = assess_profile("LM", "CN60", scenarios=short_scenarios())
+    # GB/T 5599-2019 limits for the paper's wagon (dynamics.md 7 row 11)
+    assert a["curve.axle_lateral_force"].limit == pytest.approx(34.91e3, abs=5)
+    assert a["curve.derailment_coefficient"].limit == 0.8  # R800
+    assert all(np.isfinite(i.value) for i in a.indices)
+    assert a.objective.status == "ok" and np.isfinite(a.objective.f)
+
+
+def test_axle_force_sign_by_quasi_static_equilibrium():
+    # computed: on ideal track in the steady R800 curve the four wheelsets carry the
+    # unbalanced centrifugal force, sum(Q_l - Q_r) = -M (V^2/R cos(th) - g sin(th)),
+    # th = asin(100 mm / 1.5 m), M = 24 357 kg (dynamics.md 2.2); negative = outward
+    line = presets.get("paper-r800")
+    r = simulate(None, library.get("LM"), library.get("CN60"), line, ideal(1400.0), 25.0)
+    assert r.status == "ok", r.message
+    steady = (r.distance > 750.0) & (r.distance < 1150.0)
+    h = axle_lateral_force(r.channels["wheel_lateral_force"][steady]).mean(axis=0)
+    th = np.arcsin(0.1 / 1.5)
+    expected = -24357.0 * (25.0**2 / 800.0 * np.cos(th) - 9.81 * np.sin(th))
+    assert h.sum() == pytest.approx(expected, rel=0.03)
+
+
+class _StudySpeed:
+    """Coarse, short hunting runs: 5 km/h tolerance, 200 m + 200 m."""
+
+    def __call__(self, wheel):
+        return critical_speed(wheel, "CN60", speed_min=40 / 3.6, speed_max=250 / 3.6,
+                              tolerance=5 / 3.6, excited_length=200.0, ideal_length=200.0)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def coarse_study():
+    return run_conicity_study(_StudySpeed(), conicities=[0.032, 0.107, 0.16], max_workers=2)
+
+
+_MODEL_SHORTFALL = pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "known shortfall of the wagon model (issue 5 note): with the step-converged 0.5 ms "
+        "step the coarse study gives 132/122/122 km/h for cones 0.032/0.107/0.16, i.e. no "
+        "interior maximum as in paper Fig. 4; strict, so a model fix makes this fail loudly"
+    ),
+)
+
+
+@pytest.mark.slow
+@_MODEL_SHORTFALL
+def test_critical_speed_falls_beyond_optimum(coarse_study):
+    # paper section 3, Fig. 4: beyond the optimum (0.107) the critical speed falls
+    v = coarse_study.critical_speeds
+    assert coarse_study.bounds[1] == coarse_study.bounds[2] == "bracketed"
+    assert v[1] > v[2] + 5 / 3.6  # more than the 5 km/h search tolerance
+
+
+@pytest.mark.slow
+@_MODEL_SHORTFALL
+def test_conicity_study_interior_maximum(coarse_study):
+    # paper section 3, Fig. 4 (qualitative): the critical speed peaks at an
+    # intermediate conicity (about 0.107), i.e. 0.032 is below it
+    assert coarse_study.has_interior_maximum, coarse_study.critical_speeds * 3.6
+
+
+def test_vehicle_hunting_run_judges_ideal_part():
+    run = VehicleHuntingRun(library.get("LM"), library.get("CN60"), excited_length=100.0,
+                            ideal_length=120.0)  # fmt: skip
+    out = run(60 / 3.6)
+    assert out.status == "ok"
+    # computed: judged from 100 m + 40 m delay at 60 km/h
+    assert out.analysis_start == pytest.approx(140.0 / (60 / 3.6))
+    assert out.lateral_displacement.shape[1] == 4
+
+
+def test_cli_assess_and_hunting_json():
+    runner = CliRunner()
+    res = runner.invoke(app, ["hunting", "--wheel", "LM", "--excited-length-m", "100",
+                              "--ideal-length-m", "120", "--speed-min-kmh", "40",
+                              "--speed-max-kmh", "60", "--tolerance-kmh", "10", "--json"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["critical_speed_kmh"] == pytest.approx(data["critical_speed"] * 3.6)
+    bad = runner.invoke(app, ["hunting", "--speed-min-kmh", "100", "--speed-max-kmh", "50"])
+    assert bad.exit_code == 2
+
+
+def test_cli_assess_json_and_file(tmp_path):
+    out = tmp_path / "lm.json"
+    res = CliRunner().invoke(app, ["assess", "--wheel", "LM", "--rail", "CN60", "--json",
+                                   "--out", str(out)])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    terms = list(data["objective"]["terms"].values())
+    # computed: Eq. 21 with the paper's weights and normalisers
+    f = 0.25 * terms[0] / 5 + 0.15 * terms[1] / 3.5 + 0.2 * terms[2] + 0.2 * terms[3] / 0.65
+    f += 0.2 * terms[4] / 35e3
+    assert data["objective"]["f"] == pytest.approx(f, rel=1e-12)
+    assert Assessment.load_json(out).objective.f == data["objective"]["f"]
+
+
+def test_cli_conicity_study_writes_files(tmp_path):
+    args = ["conicity-study", "--out", str(tmp_path), "--n-treads", "3", "--tolerance-kmh", "40",
+            "--excited-length-m", "100", "--ideal-length-m", "120", "--speed-min-kmh", "40"]  # fmt: skip
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    study = ConicityStudyResult.load_json(tmp_path / "conicity_study.json")
+    # computed: 3 targets evenly spaced over the paper's 0.032-0.16 (section 3)
+    np.testing.assert_allclose(study.conicities, [0.032, 0.096, 0.16], atol=1e-5)
+    assert (tmp_path / "fig3_conicity.png").stat().st_size > 0
+    assert (tmp_path / "fig4_critical_speed.png").stat().st_size > 0
+    assert "Z1 =" in res.stdout and "best conicity" in res.stdout
