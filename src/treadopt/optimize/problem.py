@@ -1,0 +1,417 @@
+"""The paper's wheel-profile design problem for the MPGA (paper §2, §4.2, Fig. 5).
+
+An individual is a design vector of the parametric tread:
+
+* case 1 (Z1, Z2 on arc CD, paper §2.1.1, Table 4): ``[R2, R3, x_O1]``;
+* case 2 (Z1 on BC, Z2 on CD, paper §2.1.2, Table 5): ``[R3, x_C, y_C]``;
+
+all in metres.  Its evaluation follows the paper's Fig. 5:
+
+1. build the tread (:func:`treadopt.profiles.parametric.case1_profile` /
+   ``case2_profile``); no tangent-arc solution or a violated g1/g2 gives
+   status ``"infeasible:g1"`` / ``"infeasible:g2"``;
+2. EN 15302 equivalent conicity at 3 mm on CN60 (1:40 cant) from the rigid
+   contact table; outside ``(lambda_min, lambda_max) = best -/+ band`` gives
+   ``"infeasible:g3"`` (paper Eq. 25);
+3. only then the two vehicle runs (straight and curve, paper Table 1) and the
+   weighted objective f of paper Eqs. 20-21; a derailed / blown-up run gives
+   ``"failed:<scenario>:<status>"``.
+
+Inferior individuals are not simulated; the MPGA gives them its worst
+finite objective.  :func:`evaluate_design` is a top-level function of
+``(design vector, ProfileDesignConfig)`` so it pickles to process and Dask
+workers.
+
+References
+----------
+.. [1] Wheel Profile Optimization of Speed-up Freight Train Based on
+   Multi-population Genetic Algorithm, §2 (Eqs. 20-26, Tables 1, 4, 5), §3
+   (best conicity 0.107), §4.2 (Fig. 5).
+.. [2] EN 15302:2008+A1:2010, equivalent conicity.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from treadopt.assess.conicity_study import (
+    NOMINAL_AMPLITUDE,
+    ConicityStudyResult,
+    cone_slope_for_conicity,
+    contact_points_3mm,
+)
+from treadopt.assess.objective import PAPER_NORMALISERS, PAPER_WEIGHTS, paper_objective
+from treadopt.contact.geometry import WheelsetGeometry
+from treadopt.contact.table import build_contact_table
+from treadopt.errors import (
+    ContactError,
+    InfeasibleProfileError,
+    InputError,
+    SimulationError,
+)
+from treadopt.optimize.base import OK, EvaluationBatch, check_bounds
+from treadopt.profiles import library
+from treadopt.profiles.core import Profile
+from treadopt.profiles.parametric import case1_profile, case2_profile
+from treadopt.vehicle import run_scenario, wagon_contact
+
+__all__ = [
+    "PAPER_BEST_CONICITY",
+    "DEFAULT_CONICITY_BAND",
+    "CASE_VARIABLES",
+    "CASE_BOUNDS",
+    "ProfileEvaluation",
+    "VehicleScenarios",
+    "ProfileDesignConfig",
+    "ProfileDesignProblem",
+    "design_profile",
+    "design_conicity",
+    "evaluate_design",
+]
+
+logger = logging.getLogger("treadopt.optimize")
+
+#: Best equivalent conicity of the paper's wagon (paper §3, Fig. 4).
+PAPER_BEST_CONICITY = 0.107
+#: Half-width of the g3 band around the best conicity.  The paper gives no
+#: number; 0.01 is about one step of its 13-tread study (0.128 / 12 = 0.0107).
+DEFAULT_CONICITY_BAND = 0.01
+#: Design variables per case (paper Tables 4 and 5).
+CASE_VARIABLES = {1: ("R2", "R3", "x_O1"), 2: ("R3", "x_C", "y_C")}
+#: Their bounds [m] (paper Tables 4 and 5, mm converted).
+CASE_BOUNDS = {
+    1: ((0.085, 0.400, -0.0259), (0.140, 0.700, -0.0251)),
+    2: ((0.400, -0.0105, 0.000757), (0.700, -0.008, 0.001)),
+}
+VALUE_NAMES = ("f1", "f2", "f3", "f4", "f5", "conicity")
+# With guide_infeasible: violation of individuals without a usable profile or
+# run; far above any conicity distance, so they rank below every g3 miss.
+_NO_PROFILE_VIOLATION = 1.0
+
+#: ``runner(scenarios, wheel, rail, geometry)`` yields one SimulationResult per
+#: scenario, in order (stopping early when the caller stops iterating).
+ScenarioRunner = Callable[[Sequence[str], Profile, Profile, WheelsetGeometry | None],
+                          Iterator[Any]]
+
+
+class ProfileEvaluation(NamedTuple):
+    """Evaluation of one design vector.
+
+    ``f`` is the paper's objective (Eq. 21, dimensionless); ``f1 ... f5`` the
+    terms of Eq. 20 in SI (f1 m/s^2, f2 ride index, f3 Q/P, f4 dP/P, f5 N);
+    ``conicity`` the equivalent conicity at 3 mm.  For an inferior individual
+    ``f`` is inf and the quantities not computed are NaN (``status`` says
+    why).
+    """
+
+    f: float
+    f1: float
+    f2: float
+    f3: float
+    f4: float
+    f5: float
+    status: str
+    conicity: float
+
+
+def _inferior(status: str, conicity: float = float("nan")) -> ProfileEvaluation:
+    nan = float("nan")
+    return ProfileEvaluation(float("inf"), nan, nan, nan, nan, nan, status, conicity)
+
+
+@dataclass(frozen=True)
+class VehicleScenarios:
+    """Runs the named vehicle scenarios with one wheel profile (picklable).
+
+    The wagon's contact data are built once per profile
+    (:func:`treadopt.vehicle.wagon_contact`, the same wheel and rail on all
+    wheels) and shared by the scenarios, each run with
+    :func:`treadopt.vehicle.run_scenario` (same irregularity seed for every
+    individual: common random numbers).
+
+    Attributes
+    ----------
+    options : tuple of (str, object)
+        Keyword options of ``run_scenario`` (``seed``, ``length_scale`` for
+        short test tracks, ``wagon``, ``creep_law`` ...), as pairs so the
+        runner stays hashable and picklable.
+    """
+
+    options: tuple[tuple[str, Any], ...] = ()
+
+    def __call__(self, scenarios: Sequence[str], wheel: Profile, rail: Profile,
+                 geometry: WheelsetGeometry | None) -> Iterator[Any]:
+        options = dict(self.options)
+        contact = wagon_contact(wheel, rail, geometry=geometry, wagon=options.get("wagon"))
+        for name in scenarios:
+            yield run_scenario(name, contact=contact, **options)
+
+
+@dataclass(frozen=True)
+class ProfileDesignConfig:
+    """Everything an evaluation needs (picklable; shipped to the workers).
+
+    Attributes
+    ----------
+    case : int
+        1 (``[R2, R3, x_O1]``) or 2 (``[R3, x_C, y_C]``).
+    z1, z2 : tuple of float
+        Fixed contact points (s, z) [m] of the best conical tread at -3 / +3
+        mm (right-wheel profile frame), e.g. from the conicity study.
+    best_conicity : float
+        Best equivalent conicity (paper: 0.107).
+    conicity_band : float
+        g3 half-width: ``best -/+ band`` are lambda_min, lambda_max (> 0).
+    amplitude : float
+        Amplitude of the equivalent conicity [m] (paper: 3 mm).
+    rail : str
+        Rail profile name (paper: CN60).
+    geometry : WheelsetGeometry or None
+        Track/wheelset set-up; None = Chinese defaults (1435, 1353, 1:40).
+    runner : callable
+        ``runner(scenarios, wheel, rail, geometry)`` yielding one
+        ``SimulationResult`` per scenario; default :class:`VehicleScenarios`.
+    scenarios : tuple of str
+        Straight and curve scenario names (paper Table 1).
+    weights, normalisers : tuple of float
+        Of paper Eq. 21 (defaults the paper's).
+    processing : str
+        Curve signal processing for f3-f5 (``"gbt5599"``, the paper's).
+    curve_section : tuple of float or None
+        Distance range [m] of the curve run assessed; None = whole run.
+    lower, upper : tuple of float or None
+        Design bounds [m]; None = the paper's Table 4 / 5.
+    guide_infeasible : bool
+        If True, g3-infeasible individuals carry their conicity distance
+        outside the band as violation and other inferior ones 1.0, so the
+        feasibility rule ranks near misses first; the paper (False) gives all
+        inferior individuals the same low fitness.
+    """
+
+    case: int
+    z1: tuple[float, float]
+    z2: tuple[float, float]
+    best_conicity: float = PAPER_BEST_CONICITY
+    conicity_band: float = DEFAULT_CONICITY_BAND
+    amplitude: float = NOMINAL_AMPLITUDE
+    rail: str = "CN60"
+    geometry: WheelsetGeometry | None = None
+    runner: ScenarioRunner = field(default_factory=VehicleScenarios)
+    scenarios: tuple[str, str] = ("paper-straight", "paper-curve")
+    weights: tuple[float, ...] = PAPER_WEIGHTS
+    normalisers: tuple[float, ...] = PAPER_NORMALISERS
+    processing: str = "gbt5599"
+    curve_section: tuple[float, float] | None = None
+    lower: tuple[float, ...] | None = None
+    upper: tuple[float, ...] | None = None
+    guide_infeasible: bool = False
+
+    def __post_init__(self) -> None:
+        if self.case not in CASE_VARIABLES:
+            raise InputError("case", self.case, "1 (R2, R3, x_O1) or 2 (R3, x_C, y_C)")
+        for name in ("z1", "z2"):
+            point = tuple(float(v) for v in getattr(self, name))
+            if len(point) != 2 or not np.all(np.isfinite(point)):
+                raise InputError(name, getattr(self, name), "(s, z) in m, finite")
+            object.__setattr__(self, name, point)
+        if not self.z1[0] < self.z2[0]:
+            raise InputError("z1", self.z1, f"s < z2's s = {self.z2[0]} (Z1 on the flange side)")
+        if not 0.0 < self.best_conicity < 1.0:
+            raise InputError("best_conicity", self.best_conicity, "0 ... 1")
+        if not 0.0 < self.conicity_band < self.best_conicity:
+            raise InputError("conicity_band", self.conicity_band,
+                             f"0 < band < best_conicity = {self.best_conicity}")
+        if not 0.0 < self.amplitude <= 10e-3:
+            raise InputError("amplitude", self.amplitude, "0 < amplitude <= 0.010 m")
+        if len(self.scenarios) != 2:
+            raise InputError("scenarios", self.scenarios, "(straight, curve) names")
+        lower = CASE_BOUNDS[self.case][0] if self.lower is None else self.lower
+        upper = CASE_BOUNDS[self.case][1] if self.upper is None else self.upper
+        object.__setattr__(self, "lower", tuple(float(v) for v in lower))
+        object.__setattr__(self, "upper", tuple(float(v) for v in upper))
+
+    @property
+    def conicity_limits(self) -> tuple[float, float]:
+        """(lambda_min, lambda_max) of constraint g3."""
+        return self.best_conicity - self.conicity_band, self.best_conicity + self.conicity_band
+
+    @classmethod
+    def from_conicity_study(
+        cls, study: ConicityStudyResult, case: int, **kwargs: Any
+    ) -> ProfileDesignConfig:
+        """Take Z1, Z2, the best conicity, rail and amplitude from the study."""
+        return cls(case=case, z1=study.z1, z2=study.z2, best_conicity=study.best_conicity,
+                   amplitude=study.amplitude, rail=study.rail, **kwargs)
+
+    @classmethod
+    def from_best_conicity(
+        cls,
+        case: int,
+        best_conicity: float = PAPER_BEST_CONICITY,
+        rail: str = "CN60",
+        geometry: WheelsetGeometry | None = None,
+        amplitude: float = NOMINAL_AMPLITUDE,
+        **kwargs: Any,
+    ) -> ProfileDesignConfig:
+        """Z1, Z2 of the conical tread with the given conicity (paper §2.1, §3).
+
+        Designs the cone whose EN 15302 conicity at ``amplitude`` on ``rail``
+        is ``best_conicity`` (the paper's result 0.107, without re-running
+        the hunting study) and takes its contact points at -/+ amplitude.
+        """
+        r = library.get(rail)
+        slope = cone_slope_for_conicity(best_conicity, r, geometry, amplitude)
+        z1, z2 = contact_points_3mm(library.conical_tread(slope), r, geometry, amplitude)
+        return cls(case=case, z1=z1, z2=z2, best_conicity=best_conicity, rail=rail,
+                   geometry=geometry, amplitude=amplitude, **kwargs)
+
+
+def design_profile(x: np.ndarray, config: ProfileDesignConfig) -> Profile:
+    """Wheel profile of design vector ``x`` [m] (raises InfeasibleProfileError).
+
+    References
+    ----------
+    .. [1] Paper §2.1.1 (case 1) and §2.1.2 (case 2).
+    """
+    x = np.asarray(x, dtype=float)
+    if x.shape != (3,) or not np.all(np.isfinite(x)):
+        raise InputError("x", x.tolist(), f"3 finite values {CASE_VARIABLES[config.case]} in m")
+    build = case1_profile if config.case == 1 else case2_profile
+    return build(float(x[0]), float(x[1]), float(x[2]), config.z1, config.z2)
+
+
+def design_conicity(wheel: Profile, config: ProfileDesignConfig) -> float:
+    """EN 15302 equivalent conicity of ``wheel`` on both rails at ``amplitude``.
+
+    The contact table covers +-(amplitude + 2 mm) at 0.05 mm steps (enough
+    for the Annex B integration at that amplitude).
+
+    References
+    ----------
+    .. [1] EN 15302:2008+A1:2010; paper Eq. 25 (lambda_e at 3 mm).
+    """
+    rail = library.get(config.rail)
+    n = int(np.ceil((config.amplitude + 2e-3) / 0.05e-3))
+    y = np.arange(-n, n + 1) * 0.05e-3
+    table = build_contact_table(wheel, wheel, rail, rail, config.geometry, y=y)
+    return float(np.atleast_1d(table.equivalent_conicity([config.amplitude]))[0])
+
+
+def evaluate_design(x: np.ndarray, config: ProfileDesignConfig) -> ProfileEvaluation:
+    """Evaluate one design vector (paper Fig. 5); picklable top-level function.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        ``(3,)`` design vector [m] of ``config.case``.
+    config : ProfileDesignConfig
+        Fixed points, constraint band, scenarios, objective settings.
+
+    Returns
+    -------
+    ProfileEvaluation
+        ``(f, f1, ..., f5, status, conicity)``.
+
+    References
+    ----------
+    .. [1] Paper §2.2 (Eqs. 20-21), §2.3 (g1-g3), §4.2 (inferior individuals
+       are not simulated).
+    """
+    try:
+        wheel = design_profile(x, config)
+    except InfeasibleProfileError as exc:
+        return _inferior(f"infeasible:{exc.constraint}")
+    try:
+        conicity = design_conicity(wheel, config)
+    except ContactError as exc:
+        logger.warning("contact geometry failed for x=%s: %s", np.asarray(x).tolist(), exc)
+        return _inferior("infeasible:contact")
+    lo, hi = config.conicity_limits
+    if not lo < conicity < hi:
+        return _inferior("infeasible:g3", conicity)
+    results = []
+    runs = iter(config.runner(config.scenarios, wheel, library.get(config.rail),
+                              config.geometry))
+    try:
+        for scenario in config.scenarios:
+            try:
+                result = next(runs)
+            except (SimulationError, ContactError) as exc:
+                logger.warning("%s failed for x=%s: %s", scenario, np.asarray(x).tolist(), exc)
+                return _inferior(f"failed:{scenario}:{type(exc).__name__}", conicity)
+            status = getattr(result, "status", None)
+            if status != "ok":  # derailed, lift_off, blew_up: the next run is not started
+                logger.warning("%s: status %s for x=%s (%s)", scenario, status,
+                               np.asarray(x).tolist(), getattr(result, "message", ""))
+                return _inferior(f"failed:{scenario}:{status}", conicity)
+            results.append(result)
+    finally:
+        close = getattr(runs, "close", None)  # a generator: stop it cleanly
+        if close is not None:
+            close()
+    value = paper_objective(results[0], results[1], config.weights, config.normalisers,
+                            config.processing, config.curve_section)
+    if value.status != OK or not np.isfinite(value.f):
+        logger.warning("objective failed for x=%s: %s", np.asarray(x).tolist(), value.status)
+        return _inferior(f"failed:objective:{value.status}", conicity)
+    return ProfileEvaluation(float(value.f), *map(float, value.terms), OK, conicity)
+
+
+@dataclass(frozen=True)
+class ProfileDesignProblem:
+    """The paper's profile-design problem as an MPGA :class:`~treadopt.optimize.base.Problem`.
+
+    Attributes
+    ----------
+    config : ProfileDesignConfig
+        Evaluation settings.
+    names : tuple of str
+        Design variables of the case.
+    lower, upper : numpy.ndarray
+        Bounds [m] (paper Table 4 / 5 by default).
+    value_names : tuple of str
+        ``("f1", ..., "f5", "conicity")``, the extra outputs per individual.
+
+    References
+    ----------
+    .. [1] Paper §2 and §4.2.
+    """
+
+    config: ProfileDesignConfig
+    names: tuple[str, ...] = field(init=False)
+    lower: np.ndarray = field(init=False)
+    upper: np.ndarray = field(init=False)
+    value_names: tuple[str, ...] = field(init=False, default=VALUE_NAMES)
+
+    def __post_init__(self) -> None:
+        names = CASE_VARIABLES[self.config.case]
+        lower, upper = check_bounds(self.config.lower, self.config.upper, names)
+        object.__setattr__(self, "names", names)
+        object.__setattr__(self, "lower", lower)
+        object.__setattr__(self, "upper", upper)
+
+    def evaluate_batch(self, X: np.ndarray) -> EvaluationBatch:
+        """Evaluate every row of ``X`` with :func:`evaluate_design`, in order."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        evals = [evaluate_design(x, self.config) for x in X]
+        violation = np.zeros(len(evals))
+        if self.config.guide_infeasible:
+            lo, hi = self.config.conicity_limits
+            for i, e in enumerate(evals):
+                if e.status == "infeasible:g3":
+                    violation[i] = max(lo - e.conicity, e.conicity - hi, 0.0)
+                elif e.status != OK:
+                    violation[i] = _NO_PROFILE_VIOLATION
+        return EvaluationBatch(
+            objective=np.array([e.f for e in evals], dtype=float),
+            status=np.array([e.status for e in evals], dtype=object),
+            violation=violation,
+            values=np.array([[e.f1, e.f2, e.f3, e.f4, e.f5, e.conicity] for e in evals],
+                            dtype=float).reshape(len(evals), len(VALUE_NAMES)),
+            value_names=VALUE_NAMES,
+        )

@@ -1,0 +1,241 @@
+"""The MPGA loop: counts, stop rule, elite, constraints, cache, benchmark optima."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+
+from treadopt.errors import ConfigError, InputError, SimulationError
+from treadopt.optimize import (
+    BENCHMARKS,
+    EvaluationBatch,
+    FunctionProblem,
+    MPGAConfig,
+    benchmark_problem,
+    minimize,
+)
+from treadopt.optimize.base import OK
+from treadopt.optimize.benchmarks_fn import hartmann3
+
+SEEDS = range(20)
+
+
+@dataclass
+class Counting:
+    """Wraps a problem and records every row it is asked to evaluate."""
+
+    inner: object
+    rows: list = field(default_factory=list)
+
+    @property
+    def names(self):
+        return self.inner.names
+
+    @property
+    def lower(self):
+        return self.inner.lower
+
+    @property
+    def upper(self):
+        return self.inner.upper
+
+    def evaluate_batch(self, X):
+        self.rows.extend(map(tuple, X))
+        return self.inner.evaluate_batch(X)
+
+
+@dataclass(frozen=True)
+class Constant:
+    """Objective ``value`` everywhere (optionally every point infeasible)."""
+
+    value: float
+    status: str = OK
+    names: tuple = ("a", "b", "c")
+    lower: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    upper: np.ndarray = field(default_factory=lambda: np.ones(3))
+
+    def evaluate_batch(self, X):
+        n = len(X)
+        return EvaluationBatch(np.full(n, self.value), np.full(n, self.status, dtype=object),
+                               violation=X[:, 0])
+
+
+def test_defaults_are_paper_table3():
+    # Paper Table 3: N = 5, P = 20, Pr = 20, MG = 20, GGAP = 0.9, Pc 0.7-0.9, Pm 0.001-0.05.
+    cfg = MPGAConfig()
+    assert (cfg.n_populations, cfg.population_size, cfg.precision_bits, cfg.mg) == (5, 20, 20, 20)
+    assert cfg.ggap == 0.9
+    assert cfg.pc_range == (0.7, 0.9) and cfg.pm_range == (0.001, 0.05)
+    assert cfg.n_selected == 18  # optimization.md §1.5
+    assert cfg.max_generations == 500  # task: generation cap default
+
+
+def test_config_from_toml(tmp_path):
+    path = tmp_path / "opt.toml"
+    path.write_text('[mpga]\nn_populations = 3\npc_range = [0.6, 0.8]\nreinsertion = "textbook"\n')
+    cfg = MPGAConfig.from_toml(path)
+    assert cfg.n_populations == 3 and cfg.pc_range == (0.6, 0.8)
+    assert cfg.reinsertion == "textbook" and cfg.population_size == 20
+    assert MPGAConfig.from_dict(cfg.to_dict()) == cfg
+    tb = MPGAConfig.textbook(mg=10)
+    assert (tb.reinsertion, tb.stop_rule, tb.mg) == ("textbook", "textbook", 10)
+    path.write_text("[mpga]\npopulations = 3\n")
+    with pytest.raises(ConfigError, match="populations"):
+        MPGAConfig.from_toml(path)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [({"population_size": 1}, "population_size"), ({"ggap": 1.5}, "ggap"),
+     ({"pm_range": (0.1, 0.01)}, "pm_range"), ({"reinsertion": "max"}, "reinsertion"),
+     ({"precision_bits": 60}, "precision_bits"), ({"stop_rule": "x"}, "stop_rule")],
+)
+def test_config_rejects_bad_values(kwargs, name):
+    with pytest.raises(InputError, match=name):
+        MPGAConfig(**kwargs)
+
+
+def test_evaluation_count_and_history_shapes():
+    # optimization.md §2: MP*NIND initially plus MP*NSel per generation = 100 + 90 gen.
+    res = minimize(benchmark_problem("hartmann3"), MPGAConfig(max_generations=15), seed=4)
+    assert res.n_evaluations == 100 + 90 * res.generations
+    np.testing.assert_array_equal(res.history.evaluations, 100 + 90 * res.history.generation)
+    assert res.history.pop_best.shape == (res.generations, 5)
+    assert res.elite_x.shape == (5, 3) and res.pc.shape == (5,)
+    assert np.all((res.pc >= 0.7) & (res.pc <= 0.9))  # paper Table 3 ranges
+    assert np.all((res.pm >= 0.001) & (res.pm <= 0.05))
+
+
+@pytest.mark.parametrize("rule, generations", [("mg", 21), ("textbook", 22)])
+def test_stop_rule_on_flat_objective(rule, generations):
+    # optimization.md §2: generation 1 improves on +inf, then the best never improves;
+    # "mg" stops after MG = 20 stagnant generations (21 in all, 100 + 90*21 = 1990
+    # evaluations, the handbook's minimum), the textbook's while gen0 <= MAXGEN after 21.
+    res = minimize(Constant(2.5), MPGAConfig(stop_rule=rule), seed=0)
+    assert res.stop_reason == "converged"
+    assert res.generations == generations
+    assert res.n_evaluations == 100 + 90 * generations
+    assert res.best_generation == 1
+
+
+def test_generation_cap():
+    res = minimize(benchmark_problem("hartmann3"), MPGAConfig(max_generations=7), seed=1)
+    assert res.generations == 7 and res.stop_reason == "max_generations"
+
+
+def test_elite_starts_at_inf_for_negative_objectives():
+    # optimization.md §1.10: a zero-initialised elite never updates on an all-negative
+    # objective; with +inf (minimisation) the elite holds the true value -5.
+    res = minimize(Constant(-5.0), MPGAConfig(mg=2), seed=0)
+    assert res.best_f == -5.0 and res.feasible
+    np.testing.assert_array_equal(res.elite_f, -5.0)
+
+
+def test_elite_is_best_ever_of_each_population_and_monotone():
+    res = minimize(benchmark_problem("hartmann3"), MPGAConfig(max_generations=40), seed=2)
+    h = res.history
+    # computed: elite(i) = min over generations of population i's post-immigration best
+    np.testing.assert_array_equal(res.elite_f, h.pop_best.min(axis=0))
+    assert np.all(np.diff(h.overall_best) <= 0)
+    np.testing.assert_array_equal(h.overall_best, np.minimum.accumulate(h.pop_best.min(axis=1)))
+    assert res.best_f == h.overall_best[-1]
+    assert res.best_f == pytest.approx(hartmann3(res.best_x[None])[0], abs=0)
+
+
+def test_all_infeasible_gives_worst_finite_objective():
+    # optimization.md §1.8 NaN caution: inferior individuals get an explicit finite worst
+    # value (infeasible_objective + violation), never NaN.
+    cfg = MPGAConfig(mg=3, infeasible_objective=1e6)
+    res = minimize(Constant(0.0, status="failed:derailed"), cfg, seed=3)
+    assert not res.feasible and res.best_status == "failed:derailed"
+    assert np.isfinite(res.history.pop_mean).all()
+    assert 1e6 <= res.best_f <= 1e6 + 1.0  # violation = x1 in [0, 1]
+    # feasibility rule: among infeasible points the smallest violation wins
+    assert res.best_f - 1e6 == pytest.approx(res.best_x[0], abs=1e-9)
+
+
+def test_feasible_objective_above_worst_is_an_error():
+    with pytest.raises(InputError, match="infeasible_objective"):
+        minimize(Constant(5.0), MPGAConfig(infeasible_objective=1.0), seed=0)
+
+
+def test_seeded_runs_are_deterministic():
+    p = benchmark_problem("hartmann3")
+    cfg = MPGAConfig(max_generations=30)
+    a, b, c = (minimize(p, cfg, seed=s) for s in (9, 9, 10))
+    np.testing.assert_array_equal(a.history.pop_best, b.history.pop_best)
+    np.testing.assert_array_equal(a.best_x, b.best_x)
+    assert a.cache_hits == b.cache_hits
+    assert not np.array_equal(a.history.pop_best, c.history.pop_best)
+
+
+def test_cache_serves_the_repeats_it_reports():
+    problem = Counting(benchmark_problem("hartmann3"))
+    res = minimize(problem, seed=5)
+    # computed: every requested evaluation is either computed once or a reported hit
+    assert len(problem.rows) == res.n_evaluations - res.cache_hits
+    assert len(set(problem.rows)) == len(problem.rows)  # nothing computed twice
+    # optimization.md §4.5: 10-59 % of requests are repeats in a binary GA
+    assert 0.10 <= res.cache_hits / res.n_evaluations <= 0.59
+    uncached = Counting(benchmark_problem("hartmann3"))
+    ref = minimize(uncached, MPGAConfig(use_cache=False), seed=5)
+    assert ref.cache_hits == 0 and len(uncached.rows) == ref.n_evaluations
+    np.testing.assert_array_equal(ref.history.pop_best, res.history.pop_best)
+
+
+def test_textbook_reinsertion_differs_and_still_converges():
+    # optimization.md §4.4: both reinsertion modes find Hartmann-3 (100 % of seeds), the
+    # textbook one needs more generations (median 122 against 94).
+    p = benchmark_problem("hartmann3")
+    f_opt = BENCHMARKS["hartmann3"].f_opt
+    gens = {}
+    for mode in ("corrected", "textbook"):
+        runs = [minimize(p, MPGAConfig(reinsertion=mode), seed=s) for s in range(4)]
+        assert all(abs(r.best_f - f_opt) < 1e-3 for r in runs)
+        gens[mode] = np.median([r.generations for r in runs])
+    assert gens["textbook"] > gens["corrected"]
+
+
+def test_hartmann3_success_rate():
+    # optimization.md §4.4: within 1e-3 of -3.86278 in 100 % of seeds (paper settings);
+    # acceptance: >= 95 % of 20 seeds.
+    p = benchmark_problem("hartmann3")
+    f_opt = BENCHMARKS["hartmann3"].f_opt
+    results = [minimize(p, seed=s) for s in SEEDS]
+    hits = [abs(r.best_f - f_opt) < 1e-3 for r in results]
+    assert np.mean(hits) >= 0.95
+    best = min(results, key=lambda r: r.best_f)
+    # optimization.md §4.1: minimiser (0.114589, 0.555649, 0.852547)
+    np.testing.assert_allclose(best.best_x, BENCHMARKS["hartmann3"].x_opt, atol=2e-3)
+
+
+@pytest.mark.parametrize("mode, rate", [("corrected", 0.80), ("textbook", 0.80)])
+def test_g08_success_rate(mode, rate):
+    # optimization.md §4.4 reports 0.93 for g08 (30 seeds, reinsertion variant not stated).
+    # Measured here over seeds 0-199 (computed): 0.82 corrected, 0.91 textbook; seeds 0-19
+    # give 17/20 in both modes, so the fixed-seed threshold is 80 % (see report).
+    p = benchmark_problem("g08")
+    f_opt = BENCHMARKS["g08"].f_opt
+    results = [minimize(p, MPGAConfig(reinsertion=mode), seed=s) for s in SEEDS]
+    assert all(r.feasible for r in results)  # handbook: always feasible
+    assert np.mean([abs(r.best_f - f_opt) < 1e-4 for r in results]) >= rate
+
+
+def failing_below(x, limit):
+    """Hartmann-3 that raises a SimulationError for x1 < limit (module level)."""
+    if x[0] < limit:
+        raise SimulationError("set-up failed")
+    return float(hartmann3(x[None])[0])
+
+
+def test_function_problem_errors_are_inferior(caplog):
+    problem = FunctionProblem(failing_below, np.zeros(3), np.ones(3), ("a", "b", "c"),
+                              args=(0.5,))
+    batch = problem.evaluate_batch(np.array([[0.1, 0.5, 0.5], [0.9, 0.5, 0.5]]))
+    assert batch.status.tolist() == ["error:SimulationError", "ok"]
+    with caplog.at_level("WARNING", logger="treadopt.optimize"):
+        res = minimize(problem, MPGAConfig(max_generations=20), seed=0)
+    assert res.feasible and res.best_x[0] >= 0.5
+    assert "error:SimulationError" in caplog.text
