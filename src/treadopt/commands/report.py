@@ -1,0 +1,80 @@
+"""``treadopt report`` and ``treadopt compare``: the paper §5 comparison report."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Table
+
+from treadopt.commands._common import console, print_json, user_errors
+
+DEFAULT_OUT = Path("compare-run")
+
+
+def _summary_table(summary: dict) -> Table:
+    tab = Table(title=summary.get("title", "comparison"))
+    for col in ("profile", "f", "conicity 3 mm", "band [mm]", "v_crit [km/h]", "status"):
+        tab.add_column(col, justify="right" if col != "profile" else "left")
+
+    def fmt(v, spec):
+        return "–" if v is None else format(v, spec)
+
+    for p in summary["profiles"]:
+        obj = p.get("objective") or {}
+        tab.add_row(p["name"], fmt(obj.get("f"), ".4f"), fmt(p.get("conicity_3mm"), ".4f"),
+                    fmt(p.get("band_width_mm"), ".2f"), fmt(p.get("critical_speed_kmh"), ".0f"),
+                    str(obj.get("status", ""))[:60])
+    return tab
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``report`` and ``compare`` commands to ``app``."""
+
+    @app.command("report")
+    def report(
+        run_dir: Annotated[Path, typer.Argument(help="Run folder (summary.json, profiles/, ...).")],
+        json_out: Annotated[bool, typer.Option("--json", help="Print the report path as JSON.")
+                            ] = False,
+    ) -> None:
+        """Rebuild RUN_DIR/report.html (self-contained HTML, paper §5 figures)."""
+        with user_errors():
+            from treadopt.report.paper_report import build_report
+
+            with console.status("building report", spinner="dots"):
+                path = build_report(run_dir)
+            if json_out:
+                print_json({"report": str(path)})
+            else:
+                console.print(f"report written: {path}")
+
+    @app.command("compare")
+    def compare(
+        wheel: Annotated[list[str], typer.Option(
+            "--wheel", help="Wheel profile: built-in name (LM, LMA, S1002) or profile file; "
+                            "repeat for each profile.")],
+        rail: Annotated[str, typer.Option("--rail", help="Rail profile name.")] = "CN60",
+        speed_kmh: Annotated[float, typer.Option("--speed-kmh", help="Running speed [km/h].")
+                             ] = 90.0,
+        seed: Annotated[int, typer.Option("--seed", help="Seed of the track irregularity.")] = 1,
+        out: Annotated[Path, typer.Option("--out", help="Run folder to write.")] = DEFAULT_OUT,
+        quick: Annotated[bool, typer.Option("--quick", help="Short lines (smoke test).")] = False,
+        hunting: Annotated[bool, typer.Option(
+            "--hunting", help="Also compute the critical hunting speed (slow).")] = False,
+        json_out: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")
+                            ] = False,
+    ) -> None:
+        """Assess wheel profiles side by side (contact, both paper runs) and build the report."""
+        with user_errors():
+            from treadopt.report.compare import compare_profiles
+
+            with console.status("comparing", spinner="dots") as status:
+                result = compare_profiles(
+                    wheel, out, rail=rail, speed=speed_kmh / 3.6, seed=seed, quick=quick,
+                    hunting=hunting, progress=lambda msg: status.update(msg))
+            if json_out:
+                print_json(result.summary | {"report": str(result.report)})
+            else:
+                console.print(_summary_table(result.summary))
+                console.print(f"report written: {result.report}")

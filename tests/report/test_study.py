@@ -1,0 +1,285 @@
+"""The whole-study pipeline (treadopt.report.study): configuration, scenarios,
+an end-to-end quick run and an exact resume after Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import pickle
+import shutil
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from treadopt.assess.conicity_study import ConicityStudyResult
+from treadopt.cli import app
+from treadopt.errors import ConfigError, InputError
+from treadopt.optimize.mpga import MPGAConfig
+from treadopt.report.study import (
+    CURVE,
+    STRAIGHT,
+    CaseOutcome,
+    ConicitySettings,
+    StudyConfig,
+    StudyProgress,
+    _warnings,
+    circular_section,
+    curving_section,
+    paper_scenarios,
+    run_study,
+    scenario_line,
+)
+from treadopt.track.presets import paper_r800
+
+# --------------------------------------------------------------------------
+# configuration
+# --------------------------------------------------------------------------
+
+
+def test_defaults_are_the_papers_study():
+    cfg = StudyConfig()
+    # paper Table 1 (90 km/h, 200 Hz), full-length lines, both cases of §2.1, MPGA of §4
+    assert (cfg.wheel, cfg.rail, cfg.speed_kmh, cfg.output_rate) == ("LM", "CN60", 90.0, 200.0)
+    assert cfg.length_scale == 1.0 and cfg.cases == (1, 2) and cfg.method == "mpga"
+    # paper Table 3: N 5, P 20, Pr 20, MG 20, GGAP 0.9, Pc 0.7-0.9, Pm 0.001-0.05
+    m = cfg.mpga
+    assert (m.n_populations, m.population_size, m.precision_bits, m.mg, m.ggap) == (
+        5, 20, 20, 20, 0.9)
+    assert m.pc_range == (0.7, 0.9) and m.pm_range == (0.001, 0.05)
+    # paper §3: 13 treads 0.032-0.16, best 0.107, 800 m excited track
+    s = cfg.conicity_study
+    assert s.run and s.n_treads == 13 and (s.conicity_min, s.conicity_max) == (0.032, 0.16)
+    assert s.paper_best_conicity == 0.107 and s.excited_length == 800.0
+    assert cfg.critical_speeds  # paper §5.3 compares LM, Des1, Des2 critical speeds
+
+
+def test_quick_preset_is_reduced_but_complete():
+    q = StudyConfig.quick()
+    assert q.mpga.n_populations * q.mpga.population_size == 12  # 2 x 6 (task brief)
+    assert q.mpga.mg == 2 and q.mpga.max_generations == 3
+    assert q.length_scale < 1.0 and q.conicity_study.run and q.critical_speeds
+    assert q.conicity_study.n_treads < 13 and q.cases == (1, 2)
+    assert StudyConfig.quick(method="nsga2").method == "nsga2"
+
+
+def test_toml_overrides_and_round_trip(tmp_path):
+    (tmp_path / "wagon.toml").write_text("carbody_mass = 18000.0\n")
+    path = tmp_path / "study.toml"
+    path.write_text(
+        'wheel = "S1002"\nspeed_kmh = 80.0\ncases = [1]\nwagon = "wagon.toml"\n'
+        "[mpga]\nmg = 5\n[conicity_study]\nn_treads = 7\n[nsga2]\nn_gen = 4\n")
+    cfg = StudyConfig.from_toml(path)
+    assert cfg.wheel == "S1002" and cfg.speed_kmh == 80.0 and cfg.cases == (1,)
+    assert cfg.mpga == replace(MPGAConfig(), mg=5)  # only mg overridden, rest Table 3
+    assert cfg.conicity_study == ConicitySettings(n_treads=7) and cfg.nsga2.n_gen == 4
+    assert cfg.wagon == str(tmp_path / "wagon.toml")  # relative to the TOML file
+    assert StudyConfig.from_dict(cfg.to_dict()) == cfg
+    quick_based = StudyConfig.from_toml(path, StudyConfig.quick())
+    assert quick_based.mpga.population_size == 6 and quick_based.mpga.mg == 5
+    (tmp_path / "bad.toml").write_text("speed = 90\n")
+    with pytest.raises(ConfigError, match="speed"):
+        StudyConfig.from_toml(tmp_path / "bad.toml")
+    (tmp_path / "bad2.toml").write_text("[mpga]\nnpop = 3\n")
+    with pytest.raises(ConfigError, match="npop"):
+        StudyConfig.from_toml(tmp_path / "bad2.toml")
+
+
+@pytest.mark.parametrize(
+    ("changes", "name"),
+    [
+        ({"length_scale": 0.1}, "length_scale"),  # 60 m straight: < one 5 s ride window
+        ({"cases": (3,)}, "cases"),
+        ({"method": "pso"}, "method"),
+        ({"speed_kmh": float("nan")}, "speed_kmh"),
+        ({"conicity_band": 0.0}, "conicity_band"),
+        ({"case1_bounds_mm": ((85, 400, -25.9), (80, 700, -25.1))}, "case1_bounds_mm"),
+        ({"conicity_study": {"speed_min_kmh": 200.0, "speed_max_kmh": 100.0}},
+         "conicity_study.speed_max_kmh"),
+    ],
+)
+def test_bad_settings_raise_named_input_errors(changes, name):
+    with pytest.raises(InputError) as err:
+        replace(StudyConfig(), **changes)
+    assert err.value.name == name
+
+
+# --------------------------------------------------------------------------
+# scenarios
+# --------------------------------------------------------------------------
+
+
+def test_scenario_lines_are_paper_table_1():
+    # paper Table 1: 600 m straight; 600 + 100 + 500 (R800) + 100 m curve line
+    assert scenario_line(STRAIGHT).length == pytest.approx(600.0)
+    assert scenario_line(CURVE).length == pytest.approx(paper_r800().length)
+    assert scenario_line(CURVE).length == pytest.approx(1300.0)
+    assert circular_section() == pytest.approx((700.0, 1200.0))
+    assert curving_section() == pytest.approx((600.0, 1300.0))
+    # computed: every section x 0.25
+    assert scenario_line(STRAIGHT, 0.25).length == pytest.approx(150.0)
+    assert circular_section(0.25) == pytest.approx((175.0, 300.0))
+
+
+def test_runner_carries_the_study_settings(tmp_path):
+    (tmp_path / "w.toml").write_text("[carbody]\nmass = 18000.0\n")
+    cfg = StudyConfig(speed_kmh=72.0, irregularity_seed=7, length_scale=0.5,
+                      wagon=str(tmp_path / "w.toml"))
+    runner = paper_scenarios(cfg)
+    opts = dict(runner.options)
+    assert opts["speed"] == pytest.approx(20.0)  # computed: 72 km/h in m/s
+    assert opts["seed"] == 7 and opts["length_scale"] == 0.5 and opts["output_rate"] == 200.0
+    assert opts["wagon"].carbody_mass == 18000.0
+    assert pickle.loads(pickle.dumps(runner)) == runner  # shipped to process / Dask workers
+
+
+def test_warnings_flag_an_edge_optimum_and_infeasible_cases():
+    conicities = np.linspace(0.032, 0.16, 5)
+
+    def study_with(speeds_kmh):
+        v = np.asarray(speeds_kmh) / 3.6
+        best = int(np.argmax(v))
+        return ConicityStudyResult(np.linspace(0.03, 0.15, 5), conicities, v, ("bracketed",) * 5,
+                                   best, (-0.003, 0.0003), (0.003, -0.0003))
+
+    peaked = study_with([120, 130, 140, 130, 120])  # interior maximum, as paper Fig. 4
+    edge = study_with([150, 140, 130, 120, 110])  # monotone: best is the first tread
+    cfg = StudyConfig()
+    assert _warnings(cfg, peaked, {}) == []
+    assert "edge of the studied range" in _warnings(cfg, edge, {})[0]
+    bad = CaseOutcome(1, ("R2", "R3", "x_O1"), np.zeros(3), np.inf, False, "infeasible:g3",
+                      {}, 1, 21, 1990, 100, "converged", "mpga")
+    assert _warnings(cfg, peaked, {1: bad}) == [
+        "case1: no feasible design in 1990 evaluations (best individual infeasible:g3); "
+        "Des1 is not an optimum"]
+
+
+# --------------------------------------------------------------------------
+# end to end (the most expensive test of the suite: about a minute on 2 cores)
+# --------------------------------------------------------------------------
+SUMMARY_KEYS = {"format", "title", "rail", "speed_kmh", "seed", "reference", "curve_section_m",
+                "assessed_curve_section_m", "method", "warnings", "conicity_study", "cases", "profiles", "config", "treadopt_version"}
+PROFILE_KEYS = {"name", "objective", "conicity_3mm", "band_width_mm", "critical_speed_kmh"}
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    seen = []
+    summary = run_study(StudyConfig.quick(), out, progress=seen.append, workers=2)
+    return out, summary, seen
+
+
+def test_quick_run_writes_the_whole_run_folder(quick_run):
+    out, result, seen = quick_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary == result.summary and SUMMARY_KEYS <= set(summary)
+    assert summary["format"] == "treadopt.run/1"  # paper_report layout
+    assert (out / "report.html").stat().st_size > 10_000 and (out / "rail.csv").is_file()
+    assert (out / "conicity_study.json").is_file() and (out / "timings.json").is_file()
+    assert summary["conicity_study"]["source"] == "study"
+    best = summary["conicity_study"]["best_conicity"]
+    assert 0.032 - 1e-3 <= best <= 0.16 + 1e-3  # one of the treads of paper §3
+    names = [p["name"] for p in summary["profiles"]]
+    assert names[0] == "LM" and summary["reference"] == "LM"
+    for case in ("case1", "case2"):
+        c = summary["cases"][case]
+        ga = out / "ga" / case
+        assert (ga / "checkpoint.pkl").is_file() and (ga / "result.json").is_file()
+        rows = (ga / "generations.csv").read_text().splitlines()
+        assert rows[0].startswith("generation,") and len(rows) == 1 + c["generations"]
+        # optimization.md §2: N*P + N*NSel*gen evaluations, NSel = floor(6*0.9+0.5) = 5
+        assert c["n_evaluations"] == 12 + 2 * 5 * c["generations"]
+        assert 1 <= c["generations"] <= 3 and len(c["design_mm"]) == 3
+        des = f"Des{case[-1]}"
+        if des in names:
+            entry = summary["profiles"][names.index(des)]
+            assert entry["case"] == case and entry["design_mm"] == c["design_mm"]
+            assert set(entry["points_mm"]) >= {"A", "B", "C", "D", "E", "Z1", "Z2"}
+        else:  # only a design without any tangent-arc profile is not evaluated
+            assert not c["feasible"] and c["status"].startswith("infeasible:g")
+            assert c["status"] != "infeasible:g3"
+        # an infeasible optimum is reported, never passed off as a result
+        assert c["feasible"] == (c["status"] == "ok")
+        assert c["feasible"] or any(w.startswith(f"{case}: no feasible design")
+                                    for w in summary["warnings"])
+    for entry in summary["profiles"]:
+        name = entry["name"]
+        assert PROFILE_KEYS <= set(entry)
+        for rel in (f"profiles/{name}.csv", f"profiles/{name}.prw", f"tables/{name}.npz",
+                    f"sim/{name}_straight.npz", f"sim/{name}_curve.npz",
+                    f"sim/{name}_hunting.json"):
+            assert (out / rel).is_file(), rel
+        obj = entry["objective"]
+        assert {"f", "f1", "f2", "f3", "f4", "f5", "status"} <= set(obj)
+        if obj["status"] == "ok":
+            # paper Eq. 21 from the stored terms (computed: weights / normalisers of §2.2)
+            f = (0.25 * obj["f1"] / 5 + 0.15 * obj["f2"] / 3.5 + 0.2 * obj["f3"]
+                 + 0.2 * obj["f4"] / 0.65 + 0.2 * obj["f5"] / 35e3)
+            assert obj["f"] == pytest.approx(f, rel=1e-12)
+        assert 0.0 < entry["conicity_3mm"] < 1.0
+        assert 60.0 <= entry["critical_speed_kmh"] <= 220.0  # quick search range
+    stages = {p.stage for p in seen}
+    assert {"conicity study", "optimise case1", "optimise case2", "evaluate", "report",
+            "done"} <= stages
+
+
+def test_design_objective_matches_its_evaluation(quick_run):
+    # the GA's value of the case-1 optimum is re-computed in the evaluation stage
+    out, result, _ = quick_run
+    c = result.cases[1]
+    if not c.feasible:
+        pytest.skip("no feasible case-1 design in the quick run")
+    des = result.profiles["Des1"]
+    assert des.objective["f"] == c.f  # same scenarios, seed and processing
+    assert des.conicity_3mm == pytest.approx(c.values["conicity"], abs=1e-9)
+    lo, hi = result.summary["conicity_study"]["g3_band"]
+    assert lo < c.values["conicity"] < hi  # constraint g3 (paper Eq. 25)
+
+
+def test_interrupted_run_resumes_to_the_same_result(quick_run, tmp_path):
+    ref_dir, ref, _ = quick_run
+    # the cached conicity study is reused (same settings): only the GA and evaluation run
+    for name in ("conicity_study.json", "conicity_study.config.json"):
+        shutil.copy(ref_dir / name, tmp_path / name)
+    cfg = StudyConfig.quick(cases=(1,), critical_speeds=False)
+
+    def stop_after_first_generation(p: StudyProgress) -> None:
+        if p.stage == "optimise case1" and p.done == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(cfg, tmp_path, progress=stop_after_first_generation)
+    rows = (tmp_path / "ga" / "case1" / "generations.csv").read_text().splitlines()
+    assert len(rows) == 2 and not (tmp_path / "summary.json").exists()  # generation 1 saved
+    resumed = run_study(cfg, tmp_path, resume=True)
+    assert resumed.conicity_source == "cache"
+    assert resumed.summary["cases"]["case1"] == ref.summary["cases"]["case1"]
+    ref_rows = (ref_dir / "ga" / "case1" / "generations.csv").read_text().splitlines()
+    cols = slice(0, -1)  # all but the wall time
+    assert [r.split(",")[cols] for r in (tmp_path / "ga" / "case1" / "generations.csv")
+            .read_text().splitlines()] == [r.split(",")[cols] for r in ref_rows]
+    for a, b in zip(resumed.summary["profiles"], ref.summary["profiles"], strict=False):
+        assert a["name"] == b["name"] and a["objective"] == b["objective"]
+    # a resume with other GA settings would mix two problems: refused, naming the setting
+    with pytest.raises(ConfigError, match="design.conicity_band"):
+        run_study(replace(cfg, conicity_band=0.02), tmp_path, resume=True)
+
+
+def test_cli_quick_json_resumes_the_run(quick_run, tmp_path):
+    # the CLI on a copy of the quick run: study cached, both GA cases finished in their
+    # checkpoints, so only the evaluation (without hunting runs) and the report are redone
+    ref_dir, ref, _ = quick_run
+    out = tmp_path / "run"
+    shutil.copytree(ref_dir, out)
+    (tmp_path / "c.toml").write_text("critical_speeds = false\n")
+    res = CliRunner().invoke(app, ["optimize", "--quick", "--resume", "--json", "--workers",
+                                   "1", "--config", str(tmp_path / "c.toml"), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.stdout)
+    assert summary == json.loads((out / "summary.json").read_text())
+    assert summary["conicity_study"]["source"] == "cache"
+    assert summary["cases"] == ref.summary["cases"]
+    for a, b in zip(summary["profiles"], ref.summary["profiles"], strict=True):
+        assert a["name"] == b["name"] and a["objective"] == b["objective"]
+        assert a["critical_speed_kmh"] is None  # switched off in c.toml
