@@ -49,6 +49,7 @@ __all__ = [
     "creep_forces",
     "fastsim_forces",
     "fastsim_kernel",
+    "fastsim_march_kernel",
     "linear_forces",
     "linear_kernel",
     "polach2005_forces",
@@ -297,6 +298,52 @@ def fastsim_kernel(
     ----------
     Kalker (1982), VSD 11, 1-13; dynamics.md §3.5.
     """
+    dummy = np.empty((1, 1))
+    return fastsim_march_kernel(
+        xi_x, xi_y, phi, normal_force, a, b, mu, shear_modulus, poisson,
+        n_strips, n_cells, False, np.empty(1), dummy, dummy, dummy,
+    )
+
+
+@njit(cache=True)
+def fastsim_march_kernel(
+    xi_x: float,
+    xi_y: float,
+    phi: float,
+    normal_force: float,
+    a: float,
+    b: float,
+    mu: float,
+    shear_modulus: float,
+    poisson: float,
+    n_strips: int,
+    n_cells: int,
+    record: bool,
+    y_out: np.ndarray,
+    pressure_out: np.ndarray,
+    slip_out: np.ndarray,
+    sliding_out: np.ndarray,
+) -> tuple[float, float, float]:
+    """The FASTSIM march of :func:`fastsim_kernel`, optionally recording the slip field.
+
+    With ``record`` true it fills ``y_out[j]`` (strip centres [m]) and, per
+    cell ``(j, k)``, ``pressure_out`` (normal pressure [Pa]), ``slip_out``
+    (local slip ``|L (p - p*)| / dx`` [-]) and ``sliding_out`` (sliding
+    distance of the cell [m]); adhering cells get slip and sliding 0.  The
+    wear kernels of :mod:`treadopt.contact.wear` build on this field.
+    Returns (Fx, Fy [N], Mz [N m]).
+
+    References
+    ----------
+    Kalker (1982), VSD 11, 1-13; dynamics.md §3.5.
+    """
+    if record:
+        for j in range(n_strips):
+            y_out[j] = 0.0
+            for k in range(n_cells):
+                pressure_out[j, k] = 0.0
+                slip_out[j, k] = 0.0
+                sliding_out[j, k] = 0.0
     if normal_force <= 0.0 or not (a > 0.0 and b > 0.0):
         return 0.0, 0.0, 0.0
     c11, c22, c23, c33 = kalker_kernel(a, b, poisson)
@@ -304,6 +351,7 @@ def fastsim_kernel(
     l1 = 8.0 * a / (3.0 * g * c11)
     l2 = 8.0 * a / (3.0 * g * c22)
     l3 = math.pi * a * math.sqrt(a / b) / (4.0 * g * c23)
+    p_normal = 2.0 * normal_force / (math.pi * a * b)
     p_peak = mu * 2.0 * normal_force / (math.pi * a * b)
     fx = 0.0
     fy = 0.0
@@ -321,19 +369,29 @@ def fastsim_kernel(
         sx = 0.0
         sy = 0.0
         sm = 0.0
+        if record:
+            y_out[j] = y
         for k in range(n_cells):
             alpha = math.pi * (k + 0.5) / n_cells
             x = aj * math.cos(alpha)
             w_x = aj * math.sin(alpha) * math.pi / n_cells
             step = x_prev - x
-            qx = px - step * wx
-            qy = py - step * xi_y / l2 - phi * (x_prev * x_prev - x * x) / (2.0 * l3)
+            tx = px - step * wx
+            ty = py - step * xi_y / l2 - phi * (x_prev * x_prev - x * x) / (2.0 * l3)
             bound = p_peak * (ry - (x / a) ** 2)
-            mag = math.sqrt(qx * qx + qy * qy)
+            mag = math.sqrt(tx * tx + ty * ty)
+            qx = tx
+            qy = ty
             if mag > bound:
                 scale = bound / mag
-                qx *= scale
-                qy *= scale
+                qx = tx * scale
+                qy = ty * scale
+                if record:
+                    slip = math.hypot(l1 * (qx - tx), l2 * (qy - ty)) / step
+                    slip_out[j, k] = slip
+                    sliding_out[j, k] = slip * step
+            if record:
+                pressure_out[j, k] = p_normal * (ry - (x / a) ** 2)
             sx += qx * w_x
             sy += qy * w_x
             sm += (x * qy - y * qx) * w_x

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from treadopt.contact.kalker import kalker_kernel
+from treadopt.contact.creep import fastsim_march_kernel
 from treadopt.errors import InputError
 
 __all__ = [
@@ -419,66 +419,23 @@ def fastsim_archard_kernel(
     Kalker (1982); Archard (1953); Jendel (2002); Braghin et al. (2006).
     """
     n_strips = y_out.shape[0]
+    pressure = np.empty((n_strips, n_cells))
+    slip = np.empty((n_strips, n_cells))
+    sliding = np.empty((n_strips, n_cells))
+    fx, fy, mz = fastsim_march_kernel(
+        xi_x, xi_y, phi, normal_force, a, b, mu, shear_modulus, poisson,
+        n_strips, n_cells, True, y_out, pressure, slip, sliding,
+    )
     for j in range(n_strips):
-        y_out[j] = 0.0
-        depth_out[j] = 0.0
-    if normal_force <= 0.0 or not (a > 0.0 and b > 0.0):
-        return 0.0, 0.0, 0.0
-    c11, c22, c23, c33 = kalker_kernel(a, b, poisson)
-    g = shear_modulus
-    l1 = 8.0 * a / (3.0 * g * c11)
-    l2 = 8.0 * a / (3.0 * g * c22)
-    l3 = math.pi * a * math.sqrt(a / b) / (4.0 * g * c23)
-    p_normal = 2.0 * normal_force / (math.pi * a * b)
-    fx = 0.0
-    fy = 0.0
-    mz = 0.0
-    for j in range(n_strips):
-        theta = math.pi * ((j + 0.5) / n_strips - 0.5)
-        y = b * math.sin(theta)
-        w_y = b * math.cos(theta) * math.pi / n_strips
-        y_out[j] = y
-        ry = 1.0 - (y / b) ** 2
-        aj = a * math.sqrt(ry)
-        wx = xi_x / l1 - phi * y / l3
-        px = 0.0
-        py = 0.0
-        x_prev = aj
-        sx = 0.0
-        sy = 0.0
-        sm = 0.0
         depth = 0.0
         for k in range(n_cells):
-            alpha = math.pi * (k + 0.5) / n_cells
-            x = aj * math.cos(alpha)
-            w_x = aj * math.sin(alpha) * math.pi / n_cells
-            step = x_prev - x
-            tx = px - step * wx
-            ty = py - step * xi_y / l2 - phi * (x_prev * x_prev - x * x) / (2.0 * l3)
-            pn = p_normal * (ry - (x / a) ** 2)
-            bound = mu * pn
-            mag = math.sqrt(tx * tx + ty * ty)
-            qx = tx
-            qy = ty
-            if mag > bound:
-                scale = bound / mag
-                qx = tx * scale
-                qy = ty * scale
-                slip = math.hypot(l1 * (qx - tx), l2 * (qy - ty)) / step
+            if sliding[j, k] > 0.0:  # adhering cells do not wear
+                pn = pressure[j, k]
                 kw = jendel_wear_coefficient_kernel(
-                    pn, speed * slip, hardness, k_mild, k_medium, k_high_speed, k_severe
+                    pn, speed * slip[j, k], hardness, k_mild, k_medium, k_high_speed, k_severe
                 )
-                depth += archard_wear_depth_kernel(pn, slip * step, kw, hardness)
-            sx += qx * w_x
-            sy += qy * w_x
-            sm += (x * qy - y * qx) * w_x
-            px = qx
-            py = qy
-            x_prev = x
+                depth += archard_wear_depth_kernel(pn, sliding[j, k], kw, hardness)
         depth_out[j] = depth
-        fx += sx * w_y
-        fy += sy * w_y
-        mz += sm * w_y
     return fx, fy, mz
 
 
