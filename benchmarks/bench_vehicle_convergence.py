@@ -10,7 +10,7 @@ It also prints the share of the acceleration power above 20 Hz (numerical
 noise check) and the Sperling indices.
 
     python benchmarks/bench_vehicle_convergence.py [--scenario paper-straight] [--distance M]
-        [--steps 1e-3,5e-4,2.5e-4]
+        [--steps 1e-3,5e-4,2.5e-4] [--no-gauge] [--flexible-rails]
 
 Acceptance (docs/vehicle-model.md §5): the processed maxima and the RMS
 values change by < 1 % when the step halves; raw single-sample maxima of
@@ -73,6 +73,10 @@ def main() -> None:
     parser.add_argument("--scenario", action="append")
     parser.add_argument("--distance", type=float, default=None)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--flexible-rails", action="store_true",
+                        help="lumped rail mass-spring-damper under each wheel")
+    parser.add_argument("--no-gauge", action="store_true",
+                        help="drop the gauge channel of the irregularity (run_scenario option)")
     parser.add_argument("--steps", default="1e-3,5e-4,2.5e-4",
                         help="comma-separated steps [s] (the default step is 5e-4)")
     args = parser.parse_args()
@@ -85,7 +89,8 @@ def main() -> None:
         prev = None
         for step in steps:
             r = run_scenario(name, contact=contact, seed=args.seed, distance=args.distance,
-                             step=step)
+                             step=step, gauge_irregularity=not args.no_gauge,
+                             flexible_rails=args.flexible_rails)
             h = r.info["step_s"]
             stats = statistics(r)
             ch = r.channels

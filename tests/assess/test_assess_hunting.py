@@ -151,3 +151,45 @@ def test_ramp_down():
     res = ramp_down_critical_speed(t, v, y)
     assert res.bound == "bracketed"
     assert res.critical_speed == pytest.approx(35.0, abs=0.3)
+
+
+class _Bistable:
+    """Analytic model: unstable above 150 km/h and in an isolated window at 100-105 km/h."""
+
+    def __call__(self, speed):
+        v = speed * 3.6
+        t = np.linspace(0.0, 20.0, 4001)
+        unstable = v >= 150.0 or 100.0 <= v <= 105.0
+        y = 5e-3 * np.sin(2 * np.pi * 2.5 * t) * (1.0 if unstable else np.exp(-0.5 * t))
+        return HuntingRun(t, y[:, None])
+
+
+def test_descending_search_finds_upper_boundary():
+    # computed: the bisection from [60, 250] km/h halves to 155, 107.5, 83.75, ... and can
+    # land in the isolated 100-105 km/h window only by chance; the descending search
+    # (paper section 3: lower the speed from the top) must bracket the 150 km/h boundary.
+    res = find_critical_speed(_Bistable(), 60 / 3.6, 250 / 3.6, 1 / 3.6, search="descending",
+                              step=10 / 3.6)  # fmt: skip
+    assert res.method == "descending" and res.bound == "bracketed"
+    assert 150.0 <= res.critical_speed_kmh <= 151.0
+    assert 149.0 <= res.stable_speed * 3.6 < 150.0
+    # the first trials step down from the top by 10 km/h
+    np.testing.assert_allclose([e.speed * 3.6 for e in res.evidence[:4]], [250, 240, 230, 220])
+    # computed: on [60, 150] km/h the bisection's first midpoint, 105 km/h, is in the
+    # window, so it converges to its lower edge, 100 km/h; the descending search does not
+    bis = find_critical_speed(_Bistable(), 60 / 3.6, 150 / 3.6, 1 / 3.6)
+    assert 100.0 <= bis.critical_speed_kmh <= 101.0
+    desc = find_critical_speed(_Bistable(), 60 / 3.6, 150 / 3.6, 1 / 3.6, search="descending")
+    assert desc.bound == "bracketed" and desc.critical_speed_kmh >= 149.0
+
+
+def test_descending_search_ranges_and_errors():
+    model = _Bistable()
+    top = find_critical_speed(model, 60 / 3.6, 140 / 3.6, search="descending")
+    assert top.bound == "above_range"  # 140 km/h stable: critical above the range
+    low = find_critical_speed(model, 150 / 3.6, 250 / 3.6, search="descending", step=30 / 3.6)
+    assert low.bound == "below_range" and low.critical_speed == pytest.approx(150 / 3.6)
+    with pytest.raises(InputError, match="search"):
+        find_critical_speed(model, 60 / 3.6, 250 / 3.6, search="upwards")
+    with pytest.raises(InputError, match="step"):
+        find_critical_speed(model, 60 / 3.6, 250 / 3.6, search="descending", step=0.0)

@@ -57,7 +57,7 @@ def test_axle_force_sign_by_quasi_static_equilibrium():
 
 
 class _StudySpeed:
-    """Coarse, short hunting runs: 5 km/h tolerance, 200 m + 200 m."""
+    """Coarse, short hunting runs: 5 km/h tolerance, 200 m + 200 m, descending search."""
 
     def __call__(self, wheel):
         return critical_speed(wheel, "CN60", speed_min=40 / 3.6, speed_max=250 / 3.6,
@@ -72,17 +72,18 @@ def coarse_study():
 _MODEL_SHORTFALL = pytest.mark.xfail(
     strict=True,
     reason=(
-        "known shortfall of the wagon model (issue 5 note): with the step-converged 0.5 ms "
-        "step the coarse study gives 132/122/122 km/h for cones 0.032/0.107/0.16, i.e. no "
-        "interior maximum as in paper Fig. 4; strict, so a model fix makes this fail loudly"
+        "known shortfall of the wagon model (issue 5 note): the coarse descending study gives "
+        "155/125/102.5 km/h for cones 0.032/0.107/0.16 (docs/vehicle-model.md section 7, "
+        "stability map: monotone over 0.032-0.16), i.e. no interior maximum as in paper "
+        "Fig. 4; strict, so a model fix makes this fail loudly"
     ),
 )
 
 
 @pytest.mark.slow
-@_MODEL_SHORTFALL
 def test_critical_speed_falls_beyond_optimum(coarse_study):
     # paper section 3, Fig. 4: beyond the optimum (0.107) the critical speed falls
+    # (found, computed: 125 -> 102.5 km/h from 0.107 to 0.16 with the descending search)
     v = coarse_study.critical_speeds
     assert coarse_study.bounds[1] == coarse_study.bounds[2] == "bracketed"
     assert v[1] > v[2] + 5 / 3.6  # more than the 5 km/h search tolerance

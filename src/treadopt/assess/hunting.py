@@ -259,7 +259,8 @@ class HuntingResult:
 
     Attributes
     ----------
-    critical_speed : float, m/s: the lowest speed found unstable (bisection)
+    critical_speed : float, m/s: the lowest unstable speed of the final
+        bracket (bisection, descending)
         or the speed where the oscillation died out (ramp-down).  With
         ``bound="below_range"`` the lowest tried speed was already unstable
         (critical <= this value); with ``"above_range"`` the highest was
@@ -267,7 +268,7 @@ class HuntingResult:
     stable_speed : float or None, highest stable speed below it, m/s.
     tolerance : float, requested bracket width, m/s.
     bound : "bracketed", "below_range" or "above_range".
-    method : "bisection" or "ramp_down".
+    method : "bisection", "descending" or "ramp_down".
     evidence : tuple of SpeedTrial in the order they were run.
     """
 
@@ -328,6 +329,10 @@ class _TrialCaller:
         return _trial(self.run, self.detector, speed)
 
 
+#: Speed searches of :func:`find_critical_speed`.
+_SEARCHES = ("bisection", "descending")
+
+
 def find_critical_speed(
     run: HuntingModel,
     speed_min: float,
@@ -337,16 +342,30 @@ def find_critical_speed(
     points_per_round: int = 1,
     max_workers: int = 1,
     progress: Callable[[SpeedTrial], None] | None = None,
+    search: str = "bisection",
+    step: float = 10.0 / 3.6,
 ) -> HuntingResult:
     """Nonlinear critical speed by bisection / k-section on the trial speed.
 
-    Both ends are run first.  Each round then runs ``points_per_round``
-    equally spaced interior speeds of the bracket [highest stable, lowest
-    unstable] and keeps the sub-interval below the lowest unstable one, so
-    the bracket shrinks by ``points_per_round + 1`` per round; the speeds
-    tried depend only on the inputs (deterministic), not on the number of
-    workers.  With ``max_workers > 1`` the speeds of a round run in parallel
-    local processes (``run`` must then be picklable).
+    ``search="bisection"``: both ends are run first.  Each round then runs
+    ``points_per_round`` equally spaced interior speeds of the bracket
+    [highest stable, lowest unstable] and keeps the sub-interval below the
+    lowest unstable one, so the bracket shrinks by ``points_per_round + 1``
+    per round.
+
+    ``search="descending"`` (the paper's procedure, section 3: start fast and
+    lower the speed until the wagon no longer derails or hunts): from
+    ``speed_max`` down in steps of ``step`` (``points_per_round`` speeds per
+    round) to the first stable speed, then the k-section above inside that
+    one step.  It finds the upper stability boundary: an isolated unstable
+    speed below it (the excitation kicking the wagon onto a coexisting
+    limit cycle) does not capture the search, which it can for the
+    bisection when stability is not monotone in speed.
+
+    In both modes the speeds tried depend only on the inputs
+    (deterministic), not on the number of workers.  With ``max_workers > 1``
+    the speeds of a round run in parallel local processes (``run`` must then
+    be picklable).
 
     Parameters
     ----------
@@ -357,11 +376,14 @@ def find_critical_speed(
     points_per_round : int >= 1 (1 = bisection).
     max_workers : int >= 1, local processes.
     progress : optional callback called with every finished SpeedTrial.
+    search : "bisection" (default) or "descending".
+    step : float, speed step of the descending search, m/s (10 km/h).
 
     Returns
     -------
-    HuntingResult (``critical_speed`` = lowest unstable speed, within
-    ``tolerance`` above the boundary for a monotone model).
+    HuntingResult (``critical_speed`` = lowest unstable speed of the final
+    bracket, within ``tolerance`` above the boundary for a monotone model;
+    ``method`` = ``search``).
 
     References
     ----------
@@ -375,6 +397,10 @@ def find_critical_speed(
         raise InputError("points_per_round", points_per_round, "integer >= 1")
     if int(max_workers) != max_workers or max_workers < 1:
         raise InputError("max_workers", max_workers, "integer >= 1")
+    if search not in _SEARCHES:
+        raise InputError("search", search, " | ".join(_SEARCHES))
+    if search == "descending" and not (np.isfinite(step) and step > 0):
+        raise InputError("step", step, "> 0 m/s")
     detector = detector or LimitCycleDetector()
     caller = _TrialCaller(run, detector)
     evidence: list[SpeedTrial] = []
@@ -391,14 +417,32 @@ def find_critical_speed(
         return out
 
     try:
-        low, high = evaluate([float(speed_min), float(speed_max)])
-        if low.unstable:
-            return HuntingResult(low.speed, None, tolerance, "below_range", "bisection",
-                                 tuple(evidence))  # fmt: skip
-        if not high.unstable:
-            return HuntingResult(high.speed, high.speed, tolerance, "above_range", "bisection",
-                                 tuple(evidence))  # fmt: skip
-        lo, hi = low.speed, high.speed
+        if search == "bisection":
+            low, high = evaluate([float(speed_min), float(speed_max)])
+            if low.unstable:
+                return HuntingResult(low.speed, None, tolerance, "below_range", search,
+                                     tuple(evidence))  # fmt: skip
+            if not high.unstable:
+                return HuntingResult(high.speed, high.speed, tolerance, "above_range", search,
+                                     tuple(evidence))  # fmt: skip
+            lo, hi = low.speed, high.speed
+        else:
+            top = evaluate([float(speed_max)])[0]
+            if not top.unstable:
+                return HuntingResult(top.speed, top.speed, tolerance, "above_range", search,
+                                     tuple(evidence))  # fmt: skip
+            hi, lo = top.speed, None
+            while lo is None:
+                if hi <= speed_min:
+                    return HuntingResult(hi, None, tolerance, "below_range", search,
+                                         tuple(evidence))  # fmt: skip
+                ks = np.arange(1, points_per_round + 1)
+                speeds = np.unique(np.maximum(hi - step * ks, speed_min))[::-1]
+                for trial in evaluate([float(v) for v in speeds]):
+                    if not trial.unstable:
+                        lo = trial.speed
+                        break
+                    hi = trial.speed
         while hi - lo > tolerance:
             speeds = lo + (hi - lo) * np.arange(1, points_per_round + 1) / (points_per_round + 1)
             trials = evaluate([float(s) for s in speeds])
@@ -412,7 +456,7 @@ def find_critical_speed(
     finally:
         if pool is not None:
             pool.shutdown()
-    return HuntingResult(hi, lo, tolerance, "bracketed", "bisection", tuple(evidence))
+    return HuntingResult(hi, lo, tolerance, "bracketed", search, tuple(evidence))
 
 
 def ramp_down_critical_speed(
@@ -546,12 +590,15 @@ def critical_speed(
     max_workers: int = 1,
     points_per_round: int | None = None,
     progress: Callable[[SpeedTrial], None] | None = None,
+    search: str = "descending",
+    step: float = 10.0 / 3.6,
 ) -> HuntingResult:
     """Nonlinear critical hunting speed of the wagon with a wheel/rail pair.
 
-    The paper's method (800 m excited track, then ideal track; the lowest
-    speed with a persistent oscillation or a derailment) with the treadopt
-    wagon model (:class:`VehicleHuntingRun`) and :func:`find_critical_speed`.
+    The paper's method (800 m excited track, then ideal track; lower the
+    speed from the top until the oscillation on the ideal track decays and
+    the wagon no longer derails) with the treadopt wagon model
+    (:class:`VehicleHuntingRun`) and :func:`find_critical_speed`.
 
     Parameters
     ----------
@@ -566,6 +613,9 @@ def critical_speed(
     points_per_round : speeds per round; default ``max_workers`` (the speeds
         tried depend on it, not on the number of processes).
     progress : callback for every finished SpeedTrial.
+    search : "descending" (default, the paper's procedure) or "bisection"
+        (see :func:`find_critical_speed`).
+    step : speed step of the descending search, m/s (10 km/h).
 
     Returns
     -------
@@ -581,5 +631,5 @@ def critical_speed(
     return find_critical_speed(
         run, speed_min, speed_max, tolerance, detector,
         points_per_round=points_per_round or max_workers, max_workers=max_workers,
-        progress=progress,
+        progress=progress, search=search, step=step,
     )  # fmt: skip

@@ -47,7 +47,12 @@ def _progress() -> Progress:
     )
 
 
-def _expected_trials(v_min: float, v_max: float, tol: float, per_round: int) -> int:
+def _expected_trials(v_min: float, v_max: float, tol: float, per_round: int,
+                     search: str = "bisection", step: float = 10.0 / 3.6) -> int:
+    """Progress-bar estimate of the number of hunting runs."""
+    if search == "descending":  # half the range stepped down, then the k-section of one step
+        down = int(np.ceil(0.5 * (v_max - v_min) / step))
+        return 1 + down + _expected_trials(0.0, min(step, v_max - v_min), tol, per_round) - 2
     rounds = int(np.ceil(np.log((v_max - v_min) / tol) / np.log(per_round + 1)))
     return 2 + max(0, rounds) * per_round
 
@@ -66,14 +71,15 @@ def _hunting_dict(res: HuntingResult) -> dict:
 class _StudySpeed:
     """Picklable ``wheel -> HuntingResult`` for the conicity study."""
 
-    def __init__(self, rail, v_min, v_max, tol, excited, ideal, seed):
+    def __init__(self, rail, v_min, v_max, tol, excited, ideal, seed, search, step):
         self.rail, self.v_min, self.v_max, self.tol = rail, v_min, v_max, tol
         self.excited, self.ideal, self.seed = excited, ideal, seed
+        self.search, self.step = search, step
 
     def __call__(self, wheel) -> HuntingResult:
         return critical_speed(
             wheel, self.rail, None, self.v_min, self.v_max, self.tol,
-            self.excited, self.ideal, self.seed,
+            self.excited, self.ideal, self.seed, search=self.search, step=self.step,
         )  # fmt: skip
 
 
@@ -126,10 +132,16 @@ def register(app: typer.Typer) -> None:
             float, typer.Option("--ideal-length-m", help="Ideal track after it [m].")
         ] = 400.0,
         seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
+        search: Annotated[
+            str, typer.Option("--search", help="descending (the paper's procedure) | bisection.")
+        ] = "descending",
+        step_kmh: Annotated[
+            float, typer.Option("--step-kmh", help="Speed step of the descending search.")
+        ] = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
         as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
     ) -> None:
-        """Nonlinear critical hunting speed (paper section 3 method, bisection)."""
+        """Nonlinear critical hunting speed (paper section 3 method)."""
         with user_errors():
             if workers < 1:
                 raise InputError("--workers", workers, ">= 1")
@@ -137,10 +149,12 @@ def register(app: typer.Typer) -> None:
             if not 0 < v0 < v1:
                 raise InputError("--speed-min-kmh/--speed-max-kmh", (v0, v1), "0 < min < max")
             with _progress() as bar:
-                task = bar.add_task("hunting runs", total=_expected_trials(v0, v1, tol, workers))
+                total = _expected_trials(v0, v1, tol, workers, search, step_kmh / 3.6)
+                task = bar.add_task("hunting runs", total=total)
                 res = critical_speed(
                     wheel, rail, None, v0, v1, tol, excited_length, ideal_length, seed,
                     max_workers=workers, progress=lambda _t: bar.advance(task),
+                    search=search, step=step_kmh / 3.6,
                 )  # fmt: skip
             if as_json:
                 print_json(_hunting_dict(res))
@@ -168,6 +182,12 @@ def register(app: typer.Typer) -> None:
         excited_length: Annotated[float, typer.Option("--excited-length-m")] = 800.0,
         ideal_length: Annotated[float, typer.Option("--ideal-length-m")] = 400.0,
         seed: Annotated[int, typer.Option("--seed")] = 1,
+        search: Annotated[
+            str, typer.Option("--search", help="descending (the paper's procedure) | bisection.")
+        ] = "descending",
+        step_kmh: Annotated[
+            float, typer.Option("--step-kmh", help="Speed step of the descending search.")
+        ] = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
         as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
     ) -> None:
@@ -179,7 +199,8 @@ def register(app: typer.Typer) -> None:
                 raise InputError("--n-treads", n_treads, ">= 3")
             targets = np.linspace(conicity_min, conicity_max, n_treads)
             fn = _StudySpeed(library.get(rail), speed_min_kmh / 3.6, speed_max_kmh / 3.6,
-                             tolerance_kmh / 3.6, excited_length, ideal_length, seed)  # fmt: skip
+                             tolerance_kmh / 3.6, excited_length, ideal_length, seed,
+                             search, step_kmh / 3.6)  # fmt: skip
             with _progress() as bar:
                 task = bar.add_task("conical treads", total=n_treads)
                 study = run_conicity_study(

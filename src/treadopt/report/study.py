@@ -33,8 +33,8 @@ the US class-5 spectrum, 200 Hz output; ``length_scale`` shortens every
 section for quick runs.  The curve terms f3-f5 are taken from the start of
 the first transition to the end of the line (curve running, paper Eq. 20).
 The critical speed (:class:`VehicleCriticalSpeed`) is the paper's method:
-excited track, then ideal track, bisection on the speed at which the
-wheelset oscillation no longer decays.
+excited track, then ideal track, the speed lowered from the top until the
+wheelset oscillation decays (``ConicitySettings.search``).
 
 References
 ----------
@@ -178,7 +178,15 @@ class ConicitySettings:
     speed_min_kmh, speed_max_kmh : float, default 60, 250
         Search range of the critical speed [km/h] (paper §5.3: 135-142 km/h).
     speed_tolerance_kmh : float, default 1
-        Final bracket width of the bisection [km/h].
+        Final bracket width of the speed search [km/h].
+    search : str, default "descending"
+        Speed search (:func:`~treadopt.assess.hunting.find_critical_speed`):
+        "descending" is the paper's procedure (§3: lower the speed from the
+        top until the wagon neither derails nor keeps hunting), robust to
+        isolated unstable speeds below the stability boundary; "bisection"
+        finds the lowest unstable speed of a monotone model faster.
+    search_step_kmh : float, default 10
+        Speed step of the descending search [km/h].
     excited_length : float, default 800
         Length of the excited track before the ideal track [m] (paper §3:
         "an 800 m long line with excitation").
@@ -197,8 +205,13 @@ class ConicitySettings:
     speed_tolerance_kmh: float = 1.0
     excited_length: float = 800.0
     ideal_length: float = 400.0
+    search: str = "descending"
+    search_step_kmh: float = 10.0
 
     def __post_init__(self) -> None:
+        if self.search not in ("descending", "bisection"):
+            raise InputError("conicity_study.search", self.search, "descending | bisection")
+        _check_number("conicity_study.search_step_kmh", self.search_step_kmh, 0.1, 100.0)
         if not isinstance(self.run, bool):
             raise InputError("conicity_study.run", self.run, "true or false")
         _check_number("conicity_study.n_treads", self.n_treads, 3, 100, integer=True)
@@ -375,7 +388,8 @@ class StudyConfig:
         2 populations x 6 individuals, MG 2, at most 3 generations
         (NSGA-II: 8 x 3); tracks at 0.25 of the paper's lengths (150 m
         straight: 6 s at 90 km/h, enough for the ride index); 5 treads,
-        10 km/h speed tolerance and 200 m + 200 m hunting track; a g3 band
+        20 km/h descending steps, 10 km/h speed tolerance and 200 m + 200 m
+        hunting track; a g3 band
         of +-0.03 so that the tiny populations meet feasible treads.
         """
         base = cls(
@@ -383,7 +397,7 @@ class StudyConfig:
             conicity_band=0.03,
             conicity_study=ConicitySettings(
                 n_treads=5, speed_min_kmh=60.0, speed_max_kmh=220.0, speed_tolerance_kmh=10.0,
-                excited_length=200.0, ideal_length=200.0),
+                search_step_kmh=20.0, excited_length=200.0, ideal_length=200.0),
             mpga=MPGAConfig(n_populations=2, population_size=6, mg=2, max_generations=3),
             nsga2=NSGA2Settings(pop_size=8, n_gen=3),
         )
@@ -558,9 +572,11 @@ class VehicleCriticalSpeed:
     :class:`~treadopt.assess.hunting.VehicleHuntingRun`: ``excited_length``
     of excited track, then ``ideal_length`` of ideal straight track; a speed
     is unstable when the wheelset oscillation on the ideal part does not
-    decay (or the wagon derails); bisection between ``speed_min`` and
-    ``speed_max`` to ``tolerance`` (serial: the speeds tried do not depend
-    on the number of workers; :func:`run_study` runs profiles in parallel).
+    decay (or the wagon derails); the speed is searched between
+    ``speed_min`` and ``speed_max`` to ``tolerance``, by default descending
+    from ``speed_max`` (the paper's procedure; serial: the speeds tried do
+    not depend on the number of workers; :func:`run_study` runs profiles in
+    parallel).
 
     Attributes
     ----------
@@ -574,6 +590,8 @@ class VehicleCriticalSpeed:
     excited_length, ideal_length : float
         [m].
     creep_law : str
+    search, step : str, float
+        Speed search and its step [m/s] (:func:`find_critical_speed`).
 
     References
     ----------
@@ -591,19 +609,23 @@ class VehicleCriticalSpeed:
     excited_length: float = 800.0
     ideal_length: float = 400.0
     creep_law: str = "she"
+    search: str = "descending"
+    step: float = 10.0 * _KMH
 
     @classmethod
     def from_settings(cls, s: ConicitySettings, wagon: WagonParameters | None, rail: str,
                       spectrum: str, seed: int, creep_law: str) -> VehicleCriticalSpeed:
         """Build from the study's :class:`ConicitySettings`."""
         return cls(wagon, rail, spectrum, seed, s.speed_min_kmh * _KMH, s.speed_max_kmh * _KMH,
-                   s.speed_tolerance_kmh * _KMH, s.excited_length, s.ideal_length, creep_law)
+                   s.speed_tolerance_kmh * _KMH, s.excited_length, s.ideal_length, creep_law,
+                   s.search, s.search_step_kmh * _KMH)  # fmt: skip
 
     def __call__(self, wheel: Profile) -> HuntingResult:
         run = VehicleHuntingRun(wheel, _profile(self.rail, "rail"), self.wagon,
                                 self.excited_length, self.ideal_length, self.spectrum,
                                 self.seed, creep_law=self.creep_law)
-        return find_critical_speed(run, self.speed_min, self.speed_max, self.tolerance)
+        return find_critical_speed(run, self.speed_min, self.speed_max, self.tolerance,
+                                   search=self.search, step=self.step)  # fmt: skip
 
 
 # --------------------------------------------------------------------------
