@@ -10,7 +10,11 @@ It also prints the share of the acceleration power above 20 Hz (numerical
 noise check) and the Sperling indices.
 
     python benchmarks/bench_vehicle_convergence.py [--scenario paper-straight] [--distance M]
-        [--steps 1e-3,5e-4,2.5e-4] [--no-gauge] [--flexible-rails]
+        [--steps 1e-3,5e-4,2.5e-4] [--no-gauge] [--flexible-rails] [--seeds N]
+
+``--seeds N`` is the ensemble mode for the chaotic full runs: the same
+statistics over the irregularity seeds 1..N at the first two steps, and the
+change of their means with its standard error (per-seed changes / sqrt(N)).
 
 Acceptance (docs/vehicle-model.md §5): the processed maxima and the RMS
 values change by < 1 % when the step halves; raw single-sample maxima of
@@ -68,11 +72,45 @@ def high_frequency_share(x: np.ndarray, fs: float, f_hz: float = 20.0) -> float:
     return float(power[freq > f_hz].sum() / power.sum())
 
 
+def ensemble(name: str, contact, steps: list[float], args) -> None:
+    """Step-halving change of the seed-mean statistics (chaotic runs)."""
+    runs = {h: [] for h in steps}
+    stopped = []
+    for seed in range(1, args.seeds + 1):
+        out = {}
+        for h in steps:
+            r = run_scenario(name, contact=contact, seed=seed, distance=args.distance, step=h,
+                             gauge_irregularity=not args.no_gauge,
+                             flexible_rails=args.flexible_rails)  # fmt: skip
+            if r.status != "ok":  # a seed counts only if it finishes at both steps
+                stopped.append(f"seed {seed}, step {h * 1e3:g} ms: {r.message}")
+                break
+            out[h] = statistics(r)
+        else:
+            for h in steps:
+                runs[h].append(out[h])
+    coarse, fine = steps
+    n = len(runs[coarse])
+    for line in stopped:
+        print(f"   not counted: {line}")
+    print(f"== {name}: {n} of {args.seeds} seeds, step {coarse * 1e3:g} vs {fine * 1e3:g} ms; "
+          "change of the seed mean in % (standard error) for raw max | GB/T 5599 | EN 14363 "
+          "| RMS")  # fmt: skip
+    for q in QUANTITIES:
+        a = np.array([st[q] for st in runs[coarse]])
+        b = np.array([st[q] for st in runs[fine]])
+        change = (a.mean(axis=0) / b.mean(axis=0) - 1.0) * 100.0
+        se = (a / b - 1.0).std(axis=0, ddof=1) * 100.0 / np.sqrt(n)
+        print(f"   {q:7s} " + "  ".join(f"{c:+6.2f} ({e:4.2f})" for c, e in zip(change, se)))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--scenario", action="append")
     parser.add_argument("--distance", type=float, default=None)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seeds", type=int, default=0,
+                        help="ensemble mode: seeds 1..N at the first two steps")
     parser.add_argument("--flexible-rails", action="store_true",
                         help="lumped rail mass-spring-damper under each wheel")
     parser.add_argument("--no-gauge", action="store_true",
@@ -83,6 +121,10 @@ def main() -> None:
     steps = [float(v) for v in args.steps.split(",")]
     names = args.scenario or ["paper-straight", "paper-curve"]
     contact = wagon_contact(library.get("LM"), library.get("CN60"))
+    if args.seeds > 0:
+        for name in names:
+            ensemble(name, contact, steps[:2], args)
+        return
     for name in names:
         print(f"== {name} (distance {args.distance or 'full'}), columns raw max | GB/T 5599 "
               "| EN 14363 | RMS; change = coarse/fine - 1")
