@@ -161,3 +161,32 @@ def test_ctrl_c_with_process_backend(reference, tmp_path):
     assert 2 <= part.generations < reference.generations
     assert read_checkpoint(ckpt).generation == part.generations
     same(reference, resume(ckpt, benchmark_problem("hartmann3")))
+
+
+class _Exploit:
+    """Pickles to a call of os.getcwd (stand-in for any function a crafted file names)."""
+
+    def __reduce__(self):
+        import os
+
+        return (os.getcwd, ())
+
+
+def test_crafted_checkpoint_cannot_call_functions(tmp_path):
+    # Python pickle docs, "Restricting globals": a pickle can name any callable;
+    # the checkpoint reader must refuse globals outside numpy/builtins/treadopt classes.
+    import pickle
+
+    from treadopt.optimize import nsga2
+    from treadopt.optimize.checkpoint import _MAGIC
+
+    evil = tmp_path / "evil.ckpt"
+    evil.write_bytes(_MAGIC + pickle.dumps({"version": 1, "state": _Exploit()}))
+    with pytest.raises(InputError, match="posix.getcwd is not allowed|os.getcwd is not allowed"):
+        read_checkpoint(evil)
+    with pytest.raises(InputError, match="not allowed"):
+        nsga2._load_state(nsga2._MAGIC + pickle.dumps({"state": _Exploit()}), "evil")
+    # a treadopt function is refused too (only classes are reconstructed)
+    evil.write_bytes(_MAGIC + pickle.dumps({"version": 1, "state": read_checkpoint}))
+    with pytest.raises(InputError, match="read_checkpoint is not allowed"):
+        read_checkpoint(evil)

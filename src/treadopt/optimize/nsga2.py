@@ -75,6 +75,7 @@ from treadopt.errors import InputError
 from treadopt.optimize.backends import Backend, SerialBackend
 from treadopt.optimize.base import OK, EvaluationBatch, Problem, check_bounds
 from treadopt.optimize.cache import EvaluationCache, chromosome_keys
+from treadopt.optimize.checkpoint import restricted_loads
 
 __all__ = [
     "CONSTRAINT_NAMES",
@@ -661,9 +662,14 @@ def _dump_state(state: _State) -> bytes:
 def _load_state(data: bytes, where: str) -> _State:
     if not data.startswith(_MAGIC):
         raise InputError("checkpoint", where, "a treadopt NSGA-II checkpoint file")
-    payload = pickle.loads(data[len(_MAGIC):])
-    if payload.get("version") != _CHECKPOINT_VERSION:
-        raise InputError("checkpoint version", payload.get("version"), str(_CHECKPOINT_VERSION))
+    try:  # pymoo's algorithm objects are part of the state
+        payload = restricted_loads(data[len(_MAGIC):], ("treadopt.",), ("pymoo.",))
+    except pickle.UnpicklingError as exc:
+        raise InputError("checkpoint", where, "a treadopt NSGA-II checkpoint file",
+                         f"unreadable: {exc}") from exc
+    version = payload.get("version") if isinstance(payload, dict) else None
+    if version != _CHECKPOINT_VERSION:
+        raise InputError("checkpoint version", version, str(_CHECKPOINT_VERSION))
     return payload["state"]
 
 
