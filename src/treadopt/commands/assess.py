@@ -57,6 +57,13 @@ def _expected_trials(v_min: float, v_max: float, tol: float, per_round: int,
     return 2 + max(0, rounds) * per_round
 
 
+#: Options of the critical-speed search shared by ``hunting`` and ``conicity-study``.
+_Search = Annotated[
+    str, typer.Option("--search", help="descending (the paper's procedure) | bisection.")
+]
+_StepKmh = Annotated[float, typer.Option("--step-kmh", help="Speed step of the descending search.")]
+
+
 def _hunting_dict(res: HuntingResult) -> dict:
     d = res.to_dict()
     d["evidence_kmh"] = json_safe(
@@ -132,12 +139,8 @@ def register(app: typer.Typer) -> None:
             float, typer.Option("--ideal-length-m", help="Ideal track after it [m].")
         ] = 400.0,
         seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
-        search: Annotated[
-            str, typer.Option("--search", help="descending (the paper's procedure) | bisection.")
-        ] = "descending",
-        step_kmh: Annotated[
-            float, typer.Option("--step-kmh", help="Speed step of the descending search.")
-        ] = 10.0,
+        search: _Search = "descending",
+        step_kmh: _StepKmh = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
         as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
     ) -> None:
@@ -182,12 +185,8 @@ def register(app: typer.Typer) -> None:
         excited_length: Annotated[float, typer.Option("--excited-length-m")] = 800.0,
         ideal_length: Annotated[float, typer.Option("--ideal-length-m")] = 400.0,
         seed: Annotated[int, typer.Option("--seed")] = 1,
-        search: Annotated[
-            str, typer.Option("--search", help="descending (the paper's procedure) | bisection.")
-        ] = "descending",
-        step_kmh: Annotated[
-            float, typer.Option("--step-kmh", help="Speed step of the descending search.")
-        ] = 10.0,
+        search: _Search = "descending",
+        step_kmh: _StepKmh = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
         as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
     ) -> None:
