@@ -85,6 +85,16 @@ def test_toml_overrides_and_round_trip(tmp_path):
         StudyConfig.from_toml(tmp_path / "bad2.toml")
 
 
+def test_shipped_example_config_loads():
+    # examples/paper-best-conicity.toml: the paper's 0.107 (§3) with a +-0.03 g3 band
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "paper-best-conicity.toml"
+    cfg = StudyConfig.from_toml(path)
+    assert not cfg.conicity_study.run and cfg.conicity_study.paper_best_conicity == 0.107
+    assert cfg.conicity_band == 0.03 and cfg.length_scale == 1.0 and cfg.cases == (1, 2)
+
+
 @pytest.mark.parametrize(
     ("changes", "name"),
     [
