@@ -93,6 +93,7 @@ def test_shipped_example_config_loads():
     cfg = StudyConfig.from_toml(path)
     assert not cfg.conicity_study.run and cfg.conicity_study.paper_best_conicity == 0.107
     assert cfg.conicity_band == 0.03 and cfg.length_scale == 1.0 and cfg.cases == (1, 2)
+    assert cfg.guide_infeasible  # case 2 needs the guidance (see the file)
 
 
 @pytest.mark.parametrize(
