@@ -12,7 +12,8 @@ import numpy as np
 from treadopt._atomic import atomic_write_text
 
 
-def _default(obj: Any) -> Any:
+def json_default(obj: Any) -> Any:
+    """``json.dumps`` default: numpy arrays and scalars as Python values."""
     if isinstance(obj, np.ndarray):
         return obj.tolist()
     if isinstance(obj, np.generic):
@@ -46,7 +47,7 @@ def inf_if_none(value: Any) -> float:
 
 def write_json_atomic(path: str | os.PathLike, data: Any) -> Path:
     """Write ``data`` as strict JSON to ``path`` (temporary file + os.replace)."""
-    text = json.dumps(json_safe(data), indent=2, default=_default, allow_nan=False)
+    text = json.dumps(json_safe(data), indent=2, default=json_default, allow_nan=False)
     return atomic_write_text(path, text + "\n")
 
 

@@ -7,26 +7,18 @@ import sys
 from contextlib import contextmanager
 from typing import Any
 
-import numpy as np
 import typer
 from rich.console import Console
 
+from treadopt.assess._io import json_default
 from treadopt.errors import TreadoptError
 
 console = Console(stderr=True)
 
 
-def _default(obj: Any) -> Any:
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
 def print_json(data: Any) -> None:
     """Write ``data`` as JSON to stdout (numpy values converted)."""
-    sys.stdout.write(json.dumps(data, indent=2, default=_default) + "\n")
+    sys.stdout.write(json.dumps(data, indent=2, default=json_default) + "\n")
 
 
 @contextmanager
