@@ -50,11 +50,11 @@ def _progress() -> Progress:
 def _expected_trials(v_min: float, v_max: float, tol: float, per_round: int,
                      search: str = "bisection", step: float = 10.0 / 3.6) -> int:
     """Progress-bar estimate of the number of hunting runs."""
-    if search == "descending":  # half the range stepped down, then the k-section of one step
-        down = int(np.ceil(0.5 * (v_max - v_min) / step))
-        return 1 + down + _expected_trials(0.0, min(step, v_max - v_min), tol, per_round) - 2
-    rounds = int(np.ceil(np.log((v_max - v_min) / tol) / np.log(per_round + 1)))
-    return 2 + max(0, rounds) * per_round
+    width, first = v_max - v_min, 2
+    if search == "descending":  # the top speed, steps over about half the range, one step's k-section
+        first, width = 1 + int(np.ceil(0.5 * width / step)), min(step, width)
+    rounds = int(np.ceil(np.log(width / tol) / np.log(per_round + 1)))
+    return first + max(0, rounds) * per_round
 
 
 #: Options of the critical-speed search shared by ``hunting`` and ``conicity-study``.
@@ -73,21 +73,6 @@ def _hunting_dict(res: HuntingResult) -> dict:
         ]
     )
     return d
-
-
-class _StudySpeed:
-    """Picklable ``wheel -> HuntingResult`` for the conicity study."""
-
-    def __init__(self, rail, v_min, v_max, tol, excited, ideal, seed, search, step):
-        self.rail, self.v_min, self.v_max, self.tol = rail, v_min, v_max, tol
-        self.excited, self.ideal, self.seed = excited, ideal, seed
-        self.search, self.step = search, step
-
-    def __call__(self, wheel) -> HuntingResult:
-        return critical_speed(
-            wheel, self.rail, None, self.v_min, self.v_max, self.tol,
-            self.excited, self.ideal, self.seed, search=self.search, step=self.step,
-        )  # fmt: skip
 
 
 def register(app: typer.Typer) -> None:
@@ -192,14 +177,18 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Optimal-conicity study: critical speed of conical treads (paper Figs. 3-4), Z1/Z2."""
         from treadopt.report.assess_plots import plot_critical_speed_vs_conicity, save_png
+        from treadopt.report.study import VehicleCriticalSpeed
 
         with user_errors():
             if n_treads < 3:
                 raise InputError("--n-treads", n_treads, ">= 3")
             targets = np.linspace(conicity_min, conicity_max, n_treads)
-            fn = _StudySpeed(library.get(rail), speed_min_kmh / 3.6, speed_max_kmh / 3.6,
-                             tolerance_kmh / 3.6, excited_length, ideal_length, seed,
-                             search, step_kmh / 3.6)  # fmt: skip
+            fn = VehicleCriticalSpeed(
+                None, rail, seed=seed, speed_min=speed_min_kmh / 3.6,
+                speed_max=speed_max_kmh / 3.6, tolerance=tolerance_kmh / 3.6,
+                excited_length=excited_length, ideal_length=ideal_length, search=search,
+                step=step_kmh / 3.6,
+            )  # fmt: skip
             with _progress() as bar:
                 task = bar.add_task("conical treads", total=n_treads)
                 study = run_conicity_study(
