@@ -592,6 +592,8 @@ def critical_speed(
     progress: Callable[[SpeedTrial], None] | None = None,
     search: str = "descending",
     step: float = 10.0 / 3.6,
+    spectrum: str = "fra5",
+    creep_law: str = "she",
 ) -> HuntingResult:
     """Nonlinear critical hunting speed of the wagon with a wheel/rail pair.
 
@@ -616,6 +618,8 @@ def critical_speed(
     search : "descending" (default, the paper's procedure) or "bisection"
         (see :func:`find_critical_speed`).
     step : speed step of the descending search, m/s (10 km/h).
+    spectrum, creep_law : excitation spectrum and creep law of
+        :class:`VehicleHuntingRun` (US class 5, Shen-Hedrick-Elkins).
 
     Returns
     -------
@@ -627,7 +631,8 @@ def critical_speed(
     """
     w = library.get(wheel) if isinstance(wheel, str) else wheel
     r = library.get(rail) if isinstance(rail, str) else rail
-    run = VehicleHuntingRun(w, r, wagon, excited_length, ideal_length, seed=seed)
+    run = VehicleHuntingRun(w, r, wagon, excited_length, ideal_length, spectrum, seed,
+                            creep_law=creep_law)  # fmt: skip
     return find_critical_speed(
         run, speed_min, speed_max, tolerance, detector,
         points_per_round=points_per_round or max_workers, max_workers=max_workers,

@@ -71,7 +71,7 @@ from treadopt.assess.conicity_study import (
     ConicityStudyResult,
     run_conicity_study,
 )
-from treadopt.assess.hunting import HuntingResult, VehicleHuntingRun, find_critical_speed
+from treadopt.assess.hunting import HuntingResult, critical_speed
 from treadopt.assess.objective import paper_objective
 from treadopt.contact.table import build_contact_table
 from treadopt.errors import ConfigError, InfeasibleProfileError, InputError
@@ -621,11 +621,11 @@ class VehicleCriticalSpeed:
                    s.search, s.search_step_kmh * _KMH)  # fmt: skip
 
     def __call__(self, wheel: Profile) -> HuntingResult:
-        run = VehicleHuntingRun(wheel, _profile(self.rail, "rail"), self.wagon,
-                                self.excited_length, self.ideal_length, self.spectrum,
-                                self.seed, creep_law=self.creep_law)
-        return find_critical_speed(run, self.speed_min, self.speed_max, self.tolerance,
-                                   search=self.search, step=self.step)  # fmt: skip
+        return critical_speed(
+            wheel, _profile(self.rail, "rail"), self.wagon, self.speed_min, self.speed_max,
+            self.tolerance, self.excited_length, self.ideal_length, self.seed,
+            search=self.search, step=self.step, spectrum=self.spectrum, creep_law=self.creep_law,
+        )  # fmt: skip
 
 
 # --------------------------------------------------------------------------
