@@ -101,7 +101,7 @@ def ensemble(name: str, contact, steps: list[float], args) -> None:
         b = np.array([st[q] for st in runs[fine]])
         change = (a.mean(axis=0) / b.mean(axis=0) - 1.0) * 100.0
         se = (a / b - 1.0).std(axis=0, ddof=1) * 100.0 / np.sqrt(n)
-        print(f"   {q:7s} " + "  ".join(f"{c:+6.2f} ({e:4.2f})" for c, e in zip(change, se)))
+        print(f"   {q:7s} " + "  ".join(f"{c:+6.2f} ({e:4.2f})" for c, e in zip(change, se, strict=True)))
 
 
 def main() -> None:

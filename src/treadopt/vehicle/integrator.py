@@ -50,7 +50,6 @@ from treadopt.vehicle.layout import (
     CH_XIX,
     CH_XIY,
     CO_SIDE0,
-    CS_ANGLE,
     CS_E,
     CS_FX,
     CS_FY,
@@ -60,6 +59,7 @@ from treadopt.vehicle.layout import (
     CS_Q,
     CS_S,
     CS_SPIN,
+    CS_TAN_ANGLE,
     CS_TGAMMA,
     CS_XI_X,
     CS_XI_Y,
@@ -113,7 +113,7 @@ def record_channels(X, dX, co, tr, par, row):
             row[CH_SW + k] = co[wi, o + CS_S]
             row[CH_TG + k] = co[wi, o + CS_TGAMMA]
             row[CH_FN + k] = co[wi, o + CS_NFLANGE]
-            row[CH_ANGLE + k] = co[wi, o + CS_ANGLE]
+            row[CH_ANGLE + k] = math.atan(co[wi, o + CS_TAN_ANGLE])
         i = 6 * (7 + wi)
         row[CH_WSY + wi] = X[i + 1]
         row[CH_WSYAW + wi] = X[i + 5]

@@ -69,8 +69,10 @@ N_CT = CT_YHI + 1
 CO_SIDE0 = 6
 (
     CS_Q, CS_P, CS_XI_X, CS_XI_Y, CS_SPIN, CS_FX, CS_FY, CS_S, CS_TGAMMA,
-    CS_FYT, CS_FZT, CS_E, CS_YREL, CS_OUT, CS_NFLANGE, CS_ANGLE,
+    CS_FYT, CS_FZT, CS_E, CS_YREL, CS_OUT, CS_NFLANGE, CS_TAN_ANGLE,
 ) = range(16)
+# CS_TAN_ANGLE: tangent of the contact angle in the track frame (the angle
+# itself, atan, is taken only when a channel row is recorded)
 N_CO_SIDE = 16
 N_CO = CO_SIDE0 + 2 * N_CO_SIDE
 

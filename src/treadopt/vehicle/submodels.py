@@ -114,8 +114,8 @@ def contact_parameters(contact: WheelsetContact, speed: float, creep_law: int,
 def _apply_wheelset(tab, par, sp, V, y, z, roll, yaw, yd, zd, rolld, yawd, spind, out, vals,
                     rail):
     rail[:] = 0.0
-    wheelset_contact(tab, par, V, 0.0, y, z, roll, yaw, yd, zd, rolld, yawd, spind,
-                     rail[0:2], rail[2:4], rail[4:6], rail[6:8], out, vals)
+    wheelset_contact(tab.reshape((1,) + tab.shape), 0, par, V, 0.0, y, z, roll, yaw, yd, zd,
+                     rolld, yawd, spind, rail, out.reshape((1, out.shape[0])), vals)
 
 
 @njit(cache=True)

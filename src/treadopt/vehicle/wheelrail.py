@@ -26,12 +26,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from treadopt.contact.creep import polach_kernel
 from treadopt.vehicle.layout import (
     CO_SIDE0,
-    CS_ANGLE,
     CS_E,
     CS_FX,
     CS_FY,
@@ -43,6 +43,7 @@ from treadopt.vehicle.layout import (
     CS_Q,
     CS_S,
     CS_SPIN,
+    CS_TAN_ANGLE,
     CS_TGAMMA,
     CS_XI_X,
     CS_XI_Y,
@@ -92,27 +93,27 @@ SIN_FLANGE_ANGLE = math.sin(math.radians(14.0))
 
 
 @njit(cache=True)
-def _interp_point(tab, iy, w, side, point, vals):
-    """Interpolate the N_CT_POINT columns of one contact point into ``vals``.
+def _interp_point(ctab, wi, iy, w, side, point, vals):
+    """Interpolate the N_CT_POINT columns of one contact point of wheelset wi into ``vals``.
 
     Returns False if the point does not exist at this position.  Where the
     point exists in only one of the two bracketing rows, the nearer row is
     used if it is the valid one (no blending of a point with a missing one).
     """
     c0 = point * N_CT_POINT
-    v0 = tab[iy, side, c0 + CT_VALID] > 0.5
-    v1 = tab[iy + 1, side, c0 + CT_VALID] > 0.5
+    v0 = ctab[wi, iy, side, c0 + CT_VALID] > 0.5
+    v1 = ctab[wi, iy + 1, side, c0 + CT_VALID] > 0.5
     if v0 and v1:
         for c in range(N_CT_POINT):
-            vals[c] = (1.0 - w) * tab[iy, side, c0 + c] + w * tab[iy + 1, side, c0 + c]
+            vals[c] = (1.0 - w) * ctab[wi, iy, side, c0 + c] + w * ctab[wi, iy + 1, side, c0 + c]
         return True
     if v0 and w < 0.5:
         for c in range(N_CT_POINT):
-            vals[c] = tab[iy, side, c0 + c]
+            vals[c] = ctab[wi, iy, side, c0 + c]
         return True
     if v1 and w >= 0.5:
         for c in range(N_CT_POINT):
-            vals[c] = tab[iy + 1, side, c0 + c]
+            vals[c] = ctab[wi, iy + 1, side, c0 + c]
         return True
     return False
 
@@ -155,29 +156,35 @@ def creep_forces(law, xi_x, xi_y, phi, n, a, b, f11, f22, f23, f33, par):
     return she_saturate(fx, fy, mz, par[P_MU] * n)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def wheelset_contact(
-    tab, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind,
-    rail_y, rail_z, rail_yd, rail_zd, out, vals,
+    ctab, wi, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, co, vals,
 ):
     """Contact forces of one wheelset, in the wheelset's track frame.
 
     Parameters
     ----------
-    tab : (n_y, 2, N_CT) contact table of this wheelset (layout.CT_*).
+    ctab : (n_wheelsets, n_y, 2, N_CT) contact tables (layout.CT_*); wi
+        selects this wheelset's (and its row of ``co``).
     par : packed parameter vector (layout.P_*).
     speed : forward speed V [m/s]; kappa : track curvature [1/m].
     y, z, roll, yaw : wheelset lateral [m], vertical [m], roll [rad] and yaw
         [rad] relative to the track frame; ``yd .. yawd`` their rates.
     spind : spin perturbation rate [rad/s] (added to V/r0).
-    rail_y, rail_z, rail_yd, rail_zd : (2,) lateral / vertical rail position
-        [m] and rate [m/s] per side (irregularity + rail deflection).
-    out : (N_CO,) output row; generalised forces on the wheelset then per
-        side Q, P, creepages, creep forces, ... (layout.CS_*).
+    rail : (8,) lateral rail position [m] (left, right), vertical position
+        [m], lateral rate [m/s], vertical rate [m/s] (irregularity + rail
+        deflection).
+    co : (n_wheelsets, N_CO) output rows; row wi receives the generalised
+        forces on the wheelset then per side Q, P, creepages, creep forces,
+        ... (layout.CS_*).
     vals : (N_CT_POINT,) work array.
+
+    Whole arrays and indices rather than slices are passed, and the kernel
+    is compiled without the NRT: views and argument reference counts cost
+    atomic operations in the time loop (~30 % of the run time, measured).
     """
-    for i in range(out.shape[0]):
-        out[i] = 0.0
+    for i in range(co.shape[1]):
+        co[wi, i] = 0.0
     r0 = par[P_R0]
     y0 = par[P_Y0]
     dyt = par[P_DYT]
@@ -189,8 +196,8 @@ def wheelset_contact(
     for side in range(2):
         sgn = 1.0 if side == 0 else -1.0
         o = CO_SIDE0 + side * N_CO_SIDE
-        yrel = y - rail_y[side]
-        yreld = yd - rail_yd[side]
+        yrel = y - rail[side]
+        yreld = yd - rail[4 + side]
         fi = (yrel - y0) / dyt
         out_of_range = 0.0
         if fi < 0.0:
@@ -203,18 +210,18 @@ def wheelset_contact(
         if iy > ny - 2:
             iy = ny - 2
         w = fi - iy
-        if yrel < tab[iy, side, CT_YLO] or yrel > tab[iy, side, CT_YHI]:
+        if yrel < ctab[wi, iy, side, CT_YLO] or yrel > ctab[wi, iy, side, CT_YHI]:
             out_of_range = 1.0
-        out[o + CS_YREL] = yrel
-        out[o + CS_OUT] = out_of_range
+        co[wi, o + CS_YREL] = yrel
+        co[wi, o + CS_OUT] = out_of_range
         e_max = -1e9
         n_best = -1.0
         for point in range(2):
-            if not _interp_point(tab, iy, w, side, point, vals):
+            if not _interp_point(ctab, wi, iy, w, side, point, vals):
                 continue
             arm = vals[CT_ARM]
             yc = sgn * arm
-            e = vals[CT_H] + rail_z[side] - z - yc * roll
+            e = vals[CT_H] + rail[2 + side] - z - yc * roll
             if e > e_max:
                 e_max = e
             # contact angle in the track frame (wheel angle plus wheelset roll)
@@ -225,20 +232,21 @@ def wheelset_contact(
             pen = e * cd0 - vals[CT_GAP]
             if pen <= 0.0:
                 continue
-            ed = vals[CT_DH] * yreld + rail_zd[side] - zd - yc * rolld
-            n_el = (pen / vals[CT_GH]) ** 1.5
+            ed = vals[CT_DH] * yreld + rail[6 + side] - zd - yc * rolld
+            dn = pen / vals[CT_GH]
+            n_el = dn * math.sqrt(dn)  # dn ** 1.5 without libm pow (hot)
             n = n_el + cn * ed * cd0
             if n <= 0.0:
                 continue
             r = vals[CT_R]
             # creepages (Garg & Dukkipati ch. 5, projected on the contact plane)
             vx = speed * (1.0 - kappa * yc) - yc * yawd - omega * r
-            vy = yd + r * rolld - speed * yaw - rail_yd[side]
-            vz = zd + yc * rolld - rail_zd[side]
+            vy = yd + r * rolld - speed * yaw - rail[4 + side]
+            vz = zd + yc * rolld - rail[6 + side]
             xi_x = vx / speed
             xi_y = (vy * cdt + sgn * vz * sdt) / speed
             spin = (-sgn * omega * sdt + yaw_rate * cdt) / speed
-            n13 = n ** (1.0 / 3.0)
+            n13 = np.cbrt(n)
             a = vals[CT_CA] * n13
             b = vals[CT_CB] * n13
             n23 = n13 * n13
@@ -250,28 +258,27 @@ def wheelset_contact(
             # force on the wheel in the track frame
             fy_t = ft * cdt - sgn * n * sdt
             fz_t = sgn * ft * sdt + n * cdt
-            out[0] += fx
-            out[1] += fy_t
-            out[2] += fz_t
-            out[3] += yc * fz_t + r * fy_t
-            out[4] += -r * fx - sgn * sdt * mz
-            out[5] += -yc * fx + cdt * mz
-            out[o + CS_FYT] += fy_t
-            out[o + CS_FZT] += fz_t
-            out[o + CS_FX] += fx
-            out[o + CS_FY] += ft
-            out[o + CS_TGAMMA] += abs(fx * xi_x) + abs(ft * xi_y)
+            co[wi, 0] += fx
+            co[wi, 1] += fy_t
+            co[wi, 2] += fz_t
+            co[wi, 3] += yc * fz_t + r * fy_t
+            co[wi, 4] += -r * fx - sgn * sdt * mz
+            co[wi, 5] += -yc * fx + cdt * mz
+            co[wi, o + CS_FYT] += fy_t
+            co[wi, o + CS_FZT] += fz_t
+            co[wi, o + CS_FX] += fx
+            co[wi, o + CS_FY] += ft
+            co[wi, o + CS_TGAMMA] += abs(fx * xi_x) + abs(ft * xi_y)
             if sd0 > SIN_FLANGE_ANGLE:
-                out[o + CS_NFLANGE] += n
+                co[wi, o + CS_NFLANGE] += n
             if n > n_best:
                 n_best = n
-                out[o + CS_XI_X] = xi_x
-                out[o + CS_XI_Y] = xi_y
-                out[o + CS_SPIN] = spin
-                out[o + CS_S] = vals[CT_S]
-                out[o + CS_ANGLE] = math.atan2(sdt, cdt)
-        out[o + CS_E] = e_max
+                co[wi, o + CS_XI_X] = xi_x
+                co[wi, o + CS_XI_Y] = xi_y
+                co[wi, o + CS_SPIN] = spin
+                co[wi, o + CS_S] = vals[CT_S]
+                co[wi, o + CS_TAN_ANGLE] = sdt / cdt  # cdt > 0
+        co[wi, o + CS_E] = e_max
         # Q on the rail, positive toward the field side; P on the rail, downward
-        out[o + CS_Q] = -sgn * out[o + CS_FYT]
-        out[o + CS_P] = out[o + CS_FZT]
-    return out
+        co[wi, o + CS_Q] = -sgn * co[wi, o + CS_FYT]
+        co[wi, o + CS_P] = co[wi, o + CS_FZT]
