@@ -1,4 +1,4 @@
-"""Wheel-rail kernel: the fast SHE path equals the contact module's law."""
+"""Wheel-rail kernel: the fast SHE path equals the contact module's law; fast cube root."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 
 from treadopt.contact.creep import she_kernel
 from treadopt.contact.kalker import creep_coefficients_kernel
-from treadopt.vehicle.wheelrail import she_saturate
+from treadopt.vehicle.wheelrail import cbrt_from, she_saturate
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -24,3 +24,13 @@ def test_she_fast_path_matches_contact_kernel(seed):
         ref = she_kernel(xi_x, xi_y, phi, n, a, b, mu, g, nu)
         # computed: identical law, so equal to round-off
         np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-9)
+
+
+def test_cbrt_from_matches_libm_cube_root():
+    # the time loop's Halley cube root against numpy's cbrt, from the elastic
+    # estimate (start within a factor 2) and from far-off starts
+    rng = np.random.default_rng(0)
+    x = 10.0 ** rng.uniform(-3.0, 6.0, 2000)  # normal forces 1 mN .. 1 MN
+    for factor in (1.0, 0.5, 2.0, 1e-3, 1e3):
+        y = np.array([cbrt_from(v, factor * np.cbrt(v) * rng.uniform(0.9, 1.1)) for v in x])
+        np.testing.assert_allclose(y, np.cbrt(x), rtol=1e-15, atol=0.0)  # a few ulp

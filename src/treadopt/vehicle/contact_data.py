@@ -28,6 +28,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from treadopt.contact.geometry import WheelsetGeometry
 from treadopt.contact.hertz import hertz_constants_kernel, hertz_curvatures_kernel
@@ -188,6 +189,47 @@ def _hertz_columns(out, r, r_wheel, r_rail, young, poisson, shear):
     return reg
 
 
+@njit(cache=True)
+def _fill_points(arr, side, perm, r, delta, y_track, y, s_wheel, gap, valid, dz, roll,
+                 r_wheel, r_rail, young, poisson, shear):
+    """Fill the point columns of one side of ``arr`` (n, 2, N_CT) from the table.
+
+    ``perm[i, slot]`` is the table point stored in slot ``slot`` at row i.
+    Returns the number of valid points whose curvature ratio was regularised.
+    """
+    sgn = 1.0 if side == 0 else -1.0
+    n_reg = 0
+    for i in range(y.size):
+        for slot in range(2):
+            k = perm[i, slot]
+            c0 = slot * N_CT_POINT
+            arm = sgn * (y_track[i, k] - y[i])
+            arr[i, side, c0 + CT_R] = r[i, k]
+            arr[i, side, c0 + CT_SIN] = math.sin(delta[i, k])
+            arr[i, side, c0 + CT_COS] = math.cos(delta[i, k])
+            arr[i, side, c0 + CT_ARM] = arm
+            arr[i, side, c0 + CT_S] = s_wheel[i, k]
+            arr[i, side, c0 + CT_GAP] = gap[i, k]
+            arr[i, side, c0 + CT_VALID] = 1.0 if valid[i, k] else 0.0
+            arr[i, side, c0 + CT_H] = dz[i] + sgn * arm * roll[i]
+            # Hertz and unit-load Kalker constants of the point
+            a_c, b_c = hertz_curvatures_kernel(r[i, k], r_wheel[i, k], r_rail[i, k])
+            if b_c < MIN_CURVATURE_RATIO * a_c:
+                b_c = MIN_CURVATURE_RATIO * a_c
+                if valid[i, k]:
+                    n_reg += 1
+            g, ca, cb = hertz_constants_kernel(a_c, b_c, young, poisson)
+            f11, f22, f23, f33 = creep_coefficients_kernel(ca, cb, shear, poisson)
+            arr[i, side, c0 + CT_GH] = g
+            arr[i, side, c0 + CT_CA] = ca
+            arr[i, side, c0 + CT_CB] = cb
+            arr[i, side, c0 + CT_F11] = f11
+            arr[i, side, c0 + CT_F22] = f22
+            arr[i, side, c0 + CT_F23] = f23
+            arr[i, side, c0 + CT_F33] = f33
+    return n_reg
+
+
 def prepare_contact(
     table: ContactTable, young: float = 2.06e11, poisson: float = 0.3
 ) -> WheelsetContact:
@@ -220,25 +262,17 @@ def prepare_contact(
     for side in range(2):
         sgn = 1.0 if side == 0 else -1.0
         perm = _slot_order(table.s_wheel[:, side, :], table.valid[:, side, :], i0)
-        for i in range(n):
-            for slot in range(2):
-                k = perm[i, slot]
-                c0 = slot * N_CT_POINT
-                row = arr[i, side, c0 : c0 + N_CT_POINT]
-                delta = table.delta[i, side, k]
-                arm = sgn * (table.y_track[i, side, k] - y[i])
-                row[CT_R] = table.r[i, side, k]
-                row[CT_SIN] = math.sin(delta)
-                row[CT_COS] = math.cos(delta)
-                row[CT_ARM] = arm
-                row[CT_S] = table.s_wheel[i, side, k]
-                row[CT_GAP] = table.gap[i, side, k]
-                row[CT_VALID] = 1.0 if table.valid[i, side, k] else 0.0
-                row[CT_H] = table.dz[i] + sgn * arm * table.roll[i]
-                n_reg += _hertz_columns(
-                    row, table.r[i, side, k], table.R_wheel[i, side, k],
-                    table.R_rail[i, side, k], young, poisson, shear,
-                ) * int(table.valid[i, side, k])
+        n_reg += _fill_points(
+            arr, side, np.ascontiguousarray(perm, dtype=np.int64),
+            *(np.ascontiguousarray(a[:, side, :]) for a in (
+                table.r, table.delta, table.y_track)),
+            np.ascontiguousarray(y, dtype=float),
+            *(np.ascontiguousarray(a[:, side, :]) for a in (
+                table.s_wheel, table.gap, table.valid)),
+            np.ascontiguousarray(table.dz, dtype=float), np.ascontiguousarray(table.roll, dtype=float),
+            *(np.ascontiguousarray(a[:, side, :]) for a in (table.R_wheel, table.R_rail)),
+            young, poisson, shear,
+        )
         # Height function of each point consistent with its contact angle
         # (envelope theorem: d h / d y = sign * tan(track-frame contact angle)),
         # integrated outward from the centre and anchored to the rigid table

@@ -17,7 +17,10 @@ docs/vehicle-model.md §7; the default keeps the handbook form.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
+
+import numpy as np
 
 from treadopt.errors import InputError
 from treadopt.track import (
@@ -94,14 +97,34 @@ def without_gauge(irregularity: TrackIrregularity) -> TrackIrregularity:
 
 def scenario_inputs(name: str, *, seed=1, length_scale: float = 1.0,
                     gauge_irregularity: bool = True):
-    """(scenario, line, irregularity) of a named scenario."""
+    """(scenario, line, irregularity) of a named scenario.
+
+    With an integer seed the result is kept (a handful per process) and
+    served again with read-only irregularity arrays: every profile the GA
+    evaluates runs on the same sample (common random numbers).
+    """
+    if not isinstance(gauge_irregularity, bool):
+        raise InputError("gauge_irregularity", gauge_irregularity, "True or False")
+    if isinstance(seed, int | np.integer) and not isinstance(seed, bool):
+        return _kept_inputs(str(name), int(seed), float(length_scale), gauge_irregularity)
+    return _make_inputs(name, seed, length_scale, gauge_irregularity)
+
+
+def _make_inputs(name, seed, length_scale, gauge_irregularity):
     sc = get_scenario(name)
     line = scaled_line(presets.get(sc.line), length_scale)
     irregularity = synthesize(sc.spectrum, line.length, seed)
-    if not isinstance(gauge_irregularity, bool):
-        raise InputError("gauge_irregularity", gauge_irregularity, "True or False")
     if not gauge_irregularity:
         irregularity = without_gauge(irregularity)
+    return sc, line, irregularity
+
+
+@functools.lru_cache(maxsize=8)
+def _kept_inputs(name, seed, length_scale, gauge_irregularity):
+    sc, line, irregularity = _make_inputs(name, seed, length_scale, gauge_irregularity)
+    for a in (irregularity.x, irregularity.vertical_left, irregularity.vertical_right,
+              irregularity.lateral_left, irregularity.lateral_right):
+        a.setflags(write=False)
     return sc, line, irregularity
 
 

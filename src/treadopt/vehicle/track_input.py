@@ -14,9 +14,17 @@ direction (positive lifts the left rail), i.e. ``-Line.cant_angle``.
 Outside the line the track continues straight and level; the irregularity is
 faded in before its first sample and out after its last with a raised-cosine
 ramp of ``taper`` metres (the lead-in run that settles the wagon uses it).
+
+The sampled array depends only on its inputs and is the same for every wheel
+profile run on the same line and irregularity (the GA's common random
+numbers), so the last few are kept (read-only) and served again: a content
+key, not object identity, so a changed input is never mistaken for a kept one.
 """
 
 from __future__ import annotations
+
+import hashlib
+from collections import OrderedDict
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -92,7 +100,14 @@ def _taper(x: np.ndarray, x0: float, x1: float, taper: float) -> np.ndarray:
     return w
 
 
-def _irregularity_channels(irregularity, xq: np.ndarray, taper: float):
+def _irregularity_splines(irregularity):
+    """Cubic splines of the 4 rail channels (left/right lateral, left/right vertical)."""
+    chans = (irregularity.lateral_left, irregularity.lateral_right,
+             irregularity.vertical_left, irregularity.vertical_right)
+    return [(CubicSpline(irregularity.x, c), c[0], c[-1]) for c in chans]
+
+
+def _irregularity_channels(irregularity, splines, xq: np.ndarray, taper: float):
     """(values, derivatives) of the 4 rail channels at xq, faded out beyond the data.
 
     Beyond each end of the data the channel is continued by point reflection
@@ -103,8 +118,6 @@ def _irregularity_channels(irregularity, xq: np.ndarray, taper: float):
     x = irregularity.x
     x0, x1 = float(x[0]), float(x[-1])
     taper = min(taper, 0.5 * (x1 - x0))
-    chans = (irregularity.lateral_left, irregularity.lateral_right,
-             irregularity.vertical_left, irregularity.vertical_right)
     w = _taper(xq, x0, x1, taper)
     dw = np.zeros_like(xq)
     lo = (xq < x0) & (xq > x0 - taper)
@@ -117,19 +130,36 @@ def _irregularity_channels(irregularity, xq: np.ndarray, taper: float):
     xr = np.clip(xr, x0, x1)
     vals = []
     ders = []
-    for c in chans:
-        spline = CubicSpline(x, c)
+    for spline, c_first, c_last in splines:
         v = spline(xr)
         d = spline(xr, 1)
-        v = np.where(before, 2.0 * c[0] - v, np.where(after, 2.0 * c[-1] - v, v))
+        v = np.where(before, 2.0 * c_first - v, np.where(after, 2.0 * c_last - v, v))
         vals.append(w * v)
         ders.append(w * d + dw * v)
     return vals, ders
 
 
+#: Sampled tracks kept per process (a paper-curve array is ~23 MB).
+TRACK_CACHE_SIZE = 4
+_track_cache: OrderedDict[tuple, np.ndarray] = OrderedDict()
+
+
+def _content_key(line, irregularity, offsets, x_start, x_end, dx, taper) -> tuple:
+    digest = hashlib.blake2b(digest_size=20)
+    for a in (irregularity.x, irregularity.lateral_left, irregularity.lateral_right,
+              irregularity.vertical_left, irregularity.vertical_right,
+              np.asarray(offsets, dtype=float)):
+        digest.update(np.ascontiguousarray(a).tobytes())
+        digest.update(b"|")
+    return (line, digest.digest(), float(x_start), float(x_end), float(dx), float(taper))
+
+
 def sample_track(line, irregularity, offsets: np.ndarray, x_start: float, x_end: float,
                  dx: float = 0.05, taper: float = 20.0) -> np.ndarray:
-    """Track array (n_grid, N_TRK) on the car-centre grid x_start .. x_end.
+    """Track array (n_grid, N_TRK) on the car-centre grid x_start .. x_end (read-only).
+
+    Served from a small per-process cache when the same inputs were sampled
+    before (``TRACK_CACHE_SIZE`` entries, keyed by content).
 
     Parameters
     ----------
@@ -140,18 +170,35 @@ def sample_track(line, irregularity, offsets: np.ndarray, x_start: float, x_end:
     dx : grid step [m]
     taper : fade length of the irregularity outside its data [m]
     """
+    key = _content_key(line, irregularity, offsets, x_start, x_end, dx, taper)
+    trk = _track_cache.get(key)
+    if trk is None:
+        trk = _sample_track(line, irregularity, offsets, x_start, x_end, dx, taper)
+        trk.setflags(write=False)
+        _track_cache[key] = trk
+        while len(_track_cache) > TRACK_CACHE_SIZE:
+            _track_cache.popitem(last=False)
+    else:
+        _track_cache.move_to_end(key)
+    return trk
+
+
+def _sample_track(line, irregularity, offsets, x_start, x_end, dx, taper) -> np.ndarray:
     n = int(np.ceil((x_end - x_start) / dx)) + 2
     xg = x_start + dx * np.arange(n)
-    trk = np.zeros((n, N_TRK))
+    # filled column-wise, so held transposed (contiguous rows) until the end
+    trk = np.zeros((N_TRK, n))
+    theta_at = []
     for st in range(N_STATIONS):
         xs = xg + offsets[st]
         kappa, dkappa, theta, dtheta, _ = _line_values(line, xs)
+        theta_at.append(theta)
         c = N_TS * st
-        trk[:, c + TS_KAPPA] = kappa
-        trk[:, c + TS_DKAPPA] = dkappa
-        trk[:, c + TS_THETA] = theta
-        trk[:, c + TS_DTHETA] = dtheta
-        trk[:, c + TS_DDTHETA] = np.gradient(dtheta, dx)
+        trk[c + TS_KAPPA] = kappa
+        trk[c + TS_DKAPPA] = dkappa
+        trk[c + TS_THETA] = theta
+        trk[c + TS_DTHETA] = dtheta
+        trk[c + TS_DDTHETA] = np.gradient(dtheta, dx)
     # plan geometry for the pair offsets
     margin = np.abs(offsets).max() + 1.0
     xp, east, north, heading = _plan_coordinates(line, x_start - margin, x_end + margin, 0.02)
@@ -161,22 +208,22 @@ def sample_track(line, irregularity, offsets: np.ndarray, x_start: float, x_end:
         ea, na, ha = np.interp(xa, xp, east), np.interp(xa, xp, north), np.interp(xa, xp, heading)
         eb, nb, hb = np.interp(xb, xp, east), np.interp(xb, xp, north), np.interp(xb, xp, heading)
         e = -np.sin(ha) * (eb - ea) + np.cos(ha) * (nb - na)
-        _, _, tha, _, _ = _line_values(line, xa)
-        _, _, thb, _, _ = _line_values(line, xb)
+        dth = theta_at[b] - theta_at[a]
         c = TRK_PAIR0 + N_TP * p
-        trk[:, c + TP_E] = e
-        trk[:, c + TP_DE] = np.gradient(e, dx)
-        trk[:, c + TP_DTH] = thb - tha
-        trk[:, c + TP_DDTH] = np.gradient(thb - tha, dx)
-        trk[:, c + TP_DH] = hb - ha
-        trk[:, c + TP_DDH] = np.gradient(hb - ha, dx)
+        trk[c + TP_E] = e
+        trk[c + TP_DE] = np.gradient(e, dx)
+        trk[c + TP_DTH] = dth
+        trk[c + TP_DDTH] = np.gradient(dth, dx)
+        trk[c + TP_DH] = hb - ha
+        trk[c + TP_DDH] = np.gradient(hb - ha, dx)
+    splines = _irregularity_splines(irregularity)
     for w in range(4):
-        vals, ders = _irregularity_channels(irregularity, xg + offsets[3 + w], taper)
+        vals, ders = _irregularity_channels(irregularity, splines, xg + offsets[3 + w], taper)
         c = TRK_IRR0 + N_TI * w
         for k, col in enumerate((TI_YL, TI_YR, TI_ZL, TI_ZR)):
-            trk[:, c + col] = vals[k]
-            trk[:, c + 4 + col] = ders[k]
-    return np.ascontiguousarray(trk)
+            trk[c + col] = vals[k]
+            trk[c + 4 + col] = ders[k]
+    return np.ascontiguousarray(trk.T)
 
 
 __all__ = ["PAIRS", "sample_track", "station_offsets"]

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from treadopt.contact.creep import polach_kernel
@@ -116,6 +115,23 @@ def _interp_point(ctab, wi, iy, w, side, point, vals):
             vals[c] = ctab[wi, iy + 1, side, c0 + c]
         return True
     return False
+
+
+@njit(cache=True)
+def cbrt_from(x, y):
+    """Cube root of x > 0 by Halley's iteration from the estimate y > 0.
+
+    Cubic convergence; from the cube root of the elastic (undamped) normal
+    force, two or three iterations reach the rounding level, which is
+    cheaper than libm's cbrt in the time loop.
+    """
+    for _ in range(60):
+        y3 = y * y * y
+        y_new = y * (y3 + 2.0 * x) / (2.0 * y3 + x)
+        if abs(y_new - y) <= 1e-15 * y_new:
+            return y_new
+        y = y_new
+    return y
 
 
 @njit(cache=True)
@@ -234,7 +250,8 @@ def wheelset_contact(
                 continue
             ed = vals[CT_DH] * yreld + rail[6 + side] - zd - yc * rolld
             dn = pen / vals[CT_GH]
-            n_el = dn * math.sqrt(dn)  # dn ** 1.5 without libm pow (hot)
+            sq = math.sqrt(dn)
+            n_el = dn * sq  # dn ** 1.5 without libm pow (hot)
             n = n_el + cn * ed * cd0
             if n <= 0.0:
                 continue
@@ -246,7 +263,7 @@ def wheelset_contact(
             xi_x = vx / speed
             xi_y = (vy * cdt + sgn * vz * sdt) / speed
             spin = (-sgn * omega * sdt + yaw_rate * cdt) / speed
-            n13 = np.cbrt(n)
+            n13 = cbrt_from(n, sq)  # sq = n_el ** (1/3)
             a = vals[CT_CA] * n13
             b = vals[CT_CB] * n13
             n23 = n13 * n13
