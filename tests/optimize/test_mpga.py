@@ -218,6 +218,8 @@ def test_g08_success_rate(mode, rate):
     # rate has a standard error of ~7 points, so it is estimated here over 100 seeds
     # (measured, computed: 0.83 corrected, 0.92 textbook; seeds 0-19 alone give 0.85 in
     # both).  The failures are runs trapped on the local optima -0.0258 / -0.0291.
+    # An independent port of the textbook loop gives the same corrected-mode
+    # rate (tests/validation/test_mpga_port.py: 0.855 over 400 seeds).
     p = benchmark_problem("g08")
     f_opt = BENCHMARKS["g08"].f_opt
     results = [minimize(p, MPGAConfig(reinsertion=mode), seed=s) for s in range(100)]
