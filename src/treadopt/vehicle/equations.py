@@ -36,7 +36,6 @@ from treadopt.vehicle.layout import (
     CO_SIDE0,
     CS_FYT,
     CS_FZT,
-    KERNEL_FASTMATH,
     N_BOGIES,
     N_CO_SIDE,
     N_TP,
@@ -133,7 +132,7 @@ from treadopt.vehicle.wheelrail import wheelset_contact
 BODY_STATION = (0, 1, 2, 1, 1, 2, 2, 3, 4, 5, 6)
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def disp(q, b, px, py, pz):
     """Displacement (x, y, z) of the point at lever (px, py, pz) of body b."""
     i = 6 * b
@@ -144,7 +143,7 @@ def disp(q, b, px, py, pz):
     )
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def vel(X, b, px, py, pz):
     """Velocity (x, y, z) of the point at lever (px, py, pz) of body b.
 
@@ -159,7 +158,7 @@ def vel(X, b, px, py, pz):
     )
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def add_force(gf, q, b, px, py, pz, fx, fy, fz):
     """Add a force at lever (px, py, pz) of body b (lever rotated with the body)."""
     i = 6 * b
@@ -174,7 +173,7 @@ def add_force(gf, q, b, px, py, pz, fx, fy, fz):
     gf[i + 5] += rx * fy - ry * fx
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def stop_force(d, clearance, k):
     """Piecewise-linear stop: zero inside +-clearance, k per metre beyond."""
     if d > clearance:
@@ -184,7 +183,7 @@ def stop_force(d, clearance, k):
     return 0.0
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def clip2(fa, fb, fmax):
     """Scale the 2-D force (fa, fb) to magnitude <= fmax (Coulomb slider)."""
     mag = math.sqrt(fa * fa + fb * fb)
@@ -195,7 +194,7 @@ def clip2(fa, fb, fmax):
     return fa, fb, False
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def slip_rate2(ta, tb, ka, kb, va, vb, saturated):
     """Slider rate (u_a', u_b') of a saturated 2-D elasto-slip element.
 
@@ -217,7 +216,7 @@ def slip_rate2(ta, tb, ka, kb, va, vb, saturated):
     return lam * na, lam * nb
 
 
-@njit(cache=True, _nrt=False, fastmath=KERNEL_FASTMATH)
+@njit(cache=True, _nrt=False)
 def interp_track(trk, par, x, tr):
     """Linear interpolation of the sampled track row at distance x into tr."""
     fi = (x - par[P_TX0]) / par[P_TDX]
@@ -232,7 +231,7 @@ def interp_track(trk, par, x, tr):
         tr[c] = (1.0 - w) * trk[i, c] + w * trk[i + 1, c]
 
 
-@njit(cache=True, _nrt=False, fastmath=KERNEL_FASTMATH)
+@njit(cache=True, _nrt=False)
 def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, vals, rail_buf):
     """Time derivative dX of the state X = [q, v] at time t.
 

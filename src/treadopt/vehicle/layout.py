@@ -161,10 +161,3 @@ CHANNEL_OFFSETS, N_CHANNEL_VALUES = _channel_offsets()
 # --- run status codes -------------------------------------------------------------
 ST_RUNNING, ST_OK, ST_DERAILED, ST_BLEW_UP, ST_LIFT_OFF = range(5)
 STATUS_NAMES = {ST_OK: "ok", ST_DERAILED: "derailed", ST_BLEW_UP: "blew_up", ST_LIFT_OFF: "lift_off"}
-
-
-#: LLVM fast-math flags of the time-loop kernels (equations, wheelrail): fused
-#: multiply-add, division by reciprocal, no signed zeros (~8 % faster).  Not
-#: "nnan"/"ninf" (the blow-up check needs NaN and inf) nor "reassoc" (sums keep
-#: their written order).
-KERNEL_FASTMATH = {"contract", "arcp", "nsz"}

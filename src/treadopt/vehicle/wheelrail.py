@@ -65,7 +65,6 @@ from treadopt.vehicle.layout import (
     CT_VALID,
     CT_YHI,
     CT_YLO,
-    KERNEL_FASTMATH,
     LAW_LINEAR,
     LAW_LINEAR_FIXED,
     LAW_POLACH,
@@ -92,7 +91,7 @@ from treadopt.vehicle.layout import (
 SIN_FLANGE_ANGLE = math.sin(math.radians(14.0))
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def _interp_point(ctab, wi, iy, w, side, point, vals):
     """Interpolate the N_CT_POINT columns of one contact point of wheelset wi into ``vals``.
 
@@ -118,7 +117,7 @@ def _interp_point(ctab, wi, iy, w, side, point, vals):
     return False
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def cbrt_from(x, y):
     """Cube root of x > 0 by Halley's iteration from the estimate y > 0.
 
@@ -135,7 +134,7 @@ def cbrt_from(x, y):
     return y
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def she_saturate(fx, fy, mz, mu_n):
     """Shen-Hedrick-Elkins saturation of linear creep forces (Fx, Fy, Mz).
 
@@ -152,7 +151,7 @@ def she_saturate(fx, fy, mz, mu_n):
     return eps * fx, eps * fy, eps * mz
 
 
-@njit(cache=True, fastmath=KERNEL_FASTMATH)
+@njit(cache=True)
 def creep_forces(law, xi_x, xi_y, phi, n, a, b, f11, f22, f23, f33, par):
     """Creep forces (Fx, Fy, Mz) on the wheel for the selected creep law.
 
@@ -173,7 +172,7 @@ def creep_forces(law, xi_x, xi_y, phi, n, a, b, f11, f22, f23, f33, par):
     return she_saturate(fx, fy, mz, par[P_MU] * n)
 
 
-@njit(cache=True, _nrt=False, fastmath=KERNEL_FASTMATH)
+@njit(cache=True, _nrt=False)
 def wheelset_contact(
     ctab, wi, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, co, vals,
 ):
