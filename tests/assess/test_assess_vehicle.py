@@ -74,7 +74,7 @@ _MODEL_SHORTFALL = pytest.mark.xfail(
     reason=(
         "known shortfall of the wagon model (issue 5 note): the coarse descending study gives "
         "155/125/102.5 km/h for cones 0.032/0.107/0.16 (docs/vehicle-model.md section 7, "
-        "stability map: monotone over 0.032-0.16), i.e. no interior maximum as in paper "
+        "stability map: level to 0.075, then falling), i.e. no interior maximum as in paper "
         "Fig. 4; strict, so a model fix makes this fail loudly"
     ),
 )
