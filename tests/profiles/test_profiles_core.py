@@ -193,9 +193,22 @@ _S = st.floats(-0.06, 0.05)
 def test_mirror_twice_is_identity(s):
     p = library.get("S1002")
     m = p.mirror()
-    assert m.height(-s) == pytest.approx(p.height(s), abs=1e-15)
-    assert m.slope(-s) == pytest.approx(-p.slope(s), rel=1e-12, abs=1e-12)
+    # at a section boundary a profile returns the following section's value;
+    # mirrored, that is the other section, i.e. the left limit of the original
+    # (S1002's sections meet only to ~1e-7 m, e.g. 0.118 um at s = -35 mm)
+    s_orig = np.nextafter(s, -np.inf) if s in set(p.breakpoints) else s
+    assert m.height(-s) == pytest.approx(p.height(s_orig), abs=1e-15)
+    assert m.slope(-s) == pytest.approx(-p.slope(s_orig), rel=1e-12, abs=1e-12)
     assert m.mirror().height(s) == pytest.approx(p.height(s), abs=1e-15)
+
+
+def test_mirror_at_a_section_boundary_takes_the_other_section():
+    # the case Hypothesis found: s = -35 mm, a junction of the S1002 sections
+    p = library.get("S1002")
+    m = p.mirror()
+    assert -0.035 in set(p.breakpoints)
+    assert m.height(0.035) == pytest.approx(p.height(np.nextafter(-0.035, -1.0)), abs=1e-15)
+    assert abs(m.height(0.035) - p.height(-0.035)) < 2e-7  # the definition's junction step
 
 
 @settings(max_examples=40, deadline=None)
