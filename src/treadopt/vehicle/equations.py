@@ -232,7 +232,7 @@ def interp_track(trk, par, x, tr):
 
 
 @njit(cache=True, _nrt=False)
-def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, vals, rail_buf):
+def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf):
     """Time derivative dX of the state X = [q, v] at time t.
 
     ``U`` are the slider states (integrated with the state by the RK
@@ -480,7 +480,7 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, vals, ra
         wheelset_contact(
             ctab, wi, par, V, kap, q[i + 1], q[i + 2], q[i + 3], q[i + 5],
             X[NQ + i + 1], X[NQ + i + 2], X[NQ + i + 3], X[NQ + i + 5], X[NQ + i + 4],
-            rail_buf, co, vals,
+            rail_buf, co,
         )
         for c in range(6):
             gf[i + c] += co[wi, c]

@@ -66,7 +66,6 @@ from treadopt.vehicle.layout import (
     N_CHANNEL_VALUES,
     N_CO,
     N_CO_SIDE,
-    N_CT_POINT,
     N_TRK,
     N_TS,
     NQ,
@@ -175,7 +174,6 @@ def run_rk4(
     gf = np.empty(NQ)
     tr = np.empty(N_TRK)
     co = np.zeros((4, N_CO))
-    vals = np.empty(N_CT_POINT)
     rail_buf = np.empty(8)
     Unew = U.copy()
     row = np.zeros(N_CHANNEL_VALUES)
@@ -183,7 +181,7 @@ def run_rk4(
     n_rec = 0
     for step in range(n_steps):
         t = t0 + step * h
-        rhs(t, X, U, par, mass, inv_m, trk, ctab, k1, Unew, u1, gf, tr, co, vals, rail_buf)
+        rhs(t, X, U, par, mass, inv_m, trk, ctab, k1, Unew, u1, gf, tr, co, rail_buf)
         # project the sliders onto the admissible set (|force| <= capacity)
         for i in range(nu):
             U[i] = Unew[i]
@@ -206,19 +204,19 @@ def run_rk4(
             xs[i] = X[i] + 0.5 * h * k1[i]
         for i in range(nu):
             us[i] = U[i] + 0.5 * h * u1[i]
-        rhs(t + 0.5 * h, xs, us, par, mass, inv_m, trk, ctab, k2, Unew, u2, gf, tr, co, vals,
+        rhs(t + 0.5 * h, xs, us, par, mass, inv_m, trk, ctab, k2, Unew, u2, gf, tr, co,
             rail_buf)
         for i in range(NX):
             xs[i] = X[i] + 0.5 * h * k2[i]
         for i in range(nu):
             us[i] = U[i] + 0.5 * h * u2[i]
-        rhs(t + 0.5 * h, xs, us, par, mass, inv_m, trk, ctab, k3, Unew, u3, gf, tr, co, vals,
+        rhs(t + 0.5 * h, xs, us, par, mass, inv_m, trk, ctab, k3, Unew, u3, gf, tr, co,
             rail_buf)
         for i in range(NX):
             xs[i] = X[i] + h * k3[i]
         for i in range(nu):
             us[i] = U[i] + h * u3[i]
-        rhs(t + h, xs, us, par, mass, inv_m, trk, ctab, k4, Unew, u4, gf, tr, co, vals, rail_buf)
+        rhs(t + h, xs, us, par, mass, inv_m, trk, ctab, k4, Unew, u4, gf, tr, co, rail_buf)
         for i in range(NX):
             X[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         for i in range(nu):
@@ -233,11 +231,10 @@ def evaluate(X, U, t, par, mass, inv_m, trk, ctab):
     gf = np.empty(NQ)
     tr = np.empty(N_TRK)
     co = np.zeros((4, N_CO))
-    vals = np.empty(N_CT_POINT)
     rail_buf = np.empty(8)
     Unew = U.copy()
     dU = np.empty(U.shape[0])
-    rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, vals, rail_buf)
+    rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf)
     from_row = np.zeros(N_CHANNEL_VALUES)
     record_channels(X, dX, co, tr, par, from_row)
     return dX, co, from_row, Unew

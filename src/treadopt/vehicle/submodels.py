@@ -35,7 +35,6 @@ from treadopt.vehicle.layout import (
     CS_OUT,
     N_CO,
     N_CO_SIDE,
-    N_CT_POINT,
     N_PAR,
     P_DYT,
     P_NY,
@@ -111,21 +110,20 @@ def contact_parameters(contact: WheelsetContact, speed: float, creep_law: int,
 
 
 @njit(cache=True)
-def _apply_wheelset(tab, par, sp, V, y, z, roll, yaw, yd, zd, rolld, yawd, spind, out, vals,
+def _apply_wheelset(tab, par, sp, V, y, z, roll, yaw, yd, zd, rolld, yawd, spind, out,
                     rail):
     rail[:] = 0.0
     wheelset_contact(tab.reshape((1,) + tab.shape), 0, par, V, 0.0, y, z, roll, yaw, yd, zd,
-                     rolld, yawd, spind, rail, out.reshape((1, out.shape[0])), vals)
+                     rolld, yawd, spind, rail, out.reshape((1, out.shape[0])))
 
 
 @njit(cache=True)
 def wheelset_rhs(X, tab, par, sp, V, dX):
     """State X = [y, z, roll, yaw, spin, and their rates] (10,); writes dX."""
     out = np.zeros(N_CO)
-    vals = np.empty(N_CT_POINT)
     rail = np.zeros(8)
     _apply_wheelset(tab, par, sp, V, X[0], X[1], X[2], X[3], X[5], X[6], X[7], X[8], X[9],
-                    out, vals, rail)
+                    out, rail)
     m = sp[S_M]
     g = sp[S_G]
     fy = out[1] - sp[S_KY] * X[0] - sp[S_CY] * X[5]
@@ -150,7 +148,6 @@ def wheelset_rhs(X, tab, par, sp, V, dX):
 def bogie_rhs(X, tab, par, sp, V, dX):
     """Rigid bogie; X = [yb, psib, z1, roll1, spin1, z2, roll2, spin2, rates] (16,)."""
     out = np.zeros(N_CO)
-    vals = np.empty(N_CT_POINT)
     rail = np.zeros(8)
     a = sp[S_A]
     m = sp[S_M]
@@ -165,7 +162,7 @@ def bogie_rhs(X, tab, par, sp, V, dX):
         y = X[0] + lk * X[1]
         yd = X[8] + lk * X[9]
         _apply_wheelset(tab, par, sp, V, y, X[o], X[o + 1], X[1], yd, X[8 + o], X[9 + o],
-                        X[9], X[10 + o], out, vals, rail)
+                        X[9], X[10 + o], out, rail)
         fy += out[1]
         mz += out[5] + lk * out[1]
         omega = V / sp[S_R0] + X[10 + o]

@@ -92,29 +92,33 @@ SIN_FLANGE_ANGLE = math.sin(math.radians(14.0))
 
 
 @njit(cache=True)
-def _interp_point(ctab, wi, iy, w, side, point, vals):
-    """Interpolate the N_CT_POINT columns of one contact point of wheelset wi into ``vals``.
+def _point_mode(ctab, wi, iy, w, side, c0):
+    """How a contact point is read at fraction ``w`` between rows iy, iy + 1.
 
-    Returns False if the point does not exist at this position.  Where the
-    point exists in only one of the two bracketing rows, the nearer row is
-    used if it is the valid one (no blending of a point with a missing one).
+    0: the point does not exist here; 1: blend of both rows; 2: row iy only;
+    3: row iy + 1 only.  Where the point exists in only one of the two
+    bracketing rows, the nearer row is used if it is the valid one (no
+    blending of a point with a missing one).
     """
-    c0 = point * N_CT_POINT
     v0 = ctab[wi, iy, side, c0 + CT_VALID] > 0.5
     v1 = ctab[wi, iy + 1, side, c0 + CT_VALID] > 0.5
     if v0 and v1:
-        for c in range(N_CT_POINT):
-            vals[c] = (1.0 - w) * ctab[wi, iy, side, c0 + c] + w * ctab[wi, iy + 1, side, c0 + c]
-        return True
+        return 1
     if v0 and w < 0.5:
-        for c in range(N_CT_POINT):
-            vals[c] = ctab[wi, iy, side, c0 + c]
-        return True
+        return 2
     if v1 and w >= 0.5:
-        for c in range(N_CT_POINT):
-            vals[c] = ctab[wi, iy + 1, side, c0 + c]
-        return True
-    return False
+        return 3
+    return 0
+
+
+@njit(cache=True)
+def _col(ctab, wi, iy, w, side, c, mode):
+    """Column c of the contact table read as ``_point_mode`` says."""
+    if mode == 1:
+        return (1.0 - w) * ctab[wi, iy, side, c] + w * ctab[wi, iy + 1, side, c]
+    if mode == 2:
+        return ctab[wi, iy, side, c]
+    return ctab[wi, iy + 1, side, c]
 
 
 @njit(cache=True)
@@ -174,7 +178,7 @@ def creep_forces(law, xi_x, xi_y, phi, n, a, b, f11, f22, f23, f33, par):
 
 @njit(cache=True, _nrt=False)
 def wheelset_contact(
-    ctab, wi, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, co, vals,
+    ctab, wi, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, co,
 ):
     """Contact forces of one wheelset, in the wheelset's track frame.
 
@@ -193,7 +197,6 @@ def wheelset_contact(
     co : (n_wheelsets, N_CO) output rows; row wi receives the generalised
         forces on the wheelset then per side Q, P, creepages, creep forces,
         ... (layout.CS_*).
-    vals : (N_CT_POINT,) work array.
 
     Whole arrays and indices rather than slices are passed, and the kernel
     is compiled without the NRT: views and argument reference counts cost
@@ -233,29 +236,32 @@ def wheelset_contact(
         e_max = -1e9
         n_best = -1.0
         for point in range(2):
-            if not _interp_point(ctab, wi, iy, w, side, point, vals):
+            # geometry first; the Hertz/Kalker columns only for points in contact
+            c0 = point * N_CT_POINT
+            mode = _point_mode(ctab, wi, iy, w, side, c0)
+            if mode == 0:
                 continue
-            arm = vals[CT_ARM]
+            arm = _col(ctab, wi, iy, w, side, c0 + CT_ARM, mode)
             yc = sgn * arm
-            e = vals[CT_H] + rail[2 + side] - z - yc * roll
+            e = _col(ctab, wi, iy, w, side, c0 + CT_H, mode) + rail[2 + side] - z - yc * roll
             if e > e_max:
                 e_max = e
             # contact angle in the track frame (wheel angle plus wheelset roll)
-            sd0 = vals[CT_SIN]
-            cd0 = vals[CT_COS]
+            sd0 = _col(ctab, wi, iy, w, side, c0 + CT_SIN, mode)
+            cd0 = _col(ctab, wi, iy, w, side, c0 + CT_COS, mode)
             sdt = sd0 + sgn * roll * cd0
             cdt = cd0 - sgn * roll * sd0
-            pen = e * cd0 - vals[CT_GAP]
+            pen = e * cd0 - _col(ctab, wi, iy, w, side, c0 + CT_GAP, mode)
             if pen <= 0.0:
                 continue
-            ed = vals[CT_DH] * yreld + rail[6 + side] - zd - yc * rolld
-            dn = pen / vals[CT_GH]
+            ed = _col(ctab, wi, iy, w, side, c0 + CT_DH, mode) * yreld + rail[6 + side] - zd - yc * rolld
+            dn = pen / _col(ctab, wi, iy, w, side, c0 + CT_GH, mode)
             sq = math.sqrt(dn)
             n_el = dn * sq  # dn ** 1.5 without libm pow (hot)
             n = n_el + cn * ed * cd0
             if n <= 0.0:
                 continue
-            r = vals[CT_R]
+            r = _col(ctab, wi, iy, w, side, c0 + CT_R, mode)
             # creepages (Garg & Dukkipati ch. 5, projected on the contact plane)
             vx = speed * (1.0 - kappa * yc) - yc * yawd - omega * r
             vy = yd + r * rolld - speed * yaw - rail[4 + side]
@@ -264,12 +270,15 @@ def wheelset_contact(
             xi_y = (vy * cdt + sgn * vz * sdt) / speed
             spin = (-sgn * omega * sdt + yaw_rate * cdt) / speed
             n13 = cbrt_from(n, sq)  # sq = n_el ** (1/3)
-            a = vals[CT_CA] * n13
-            b = vals[CT_CB] * n13
+            a = _col(ctab, wi, iy, w, side, c0 + CT_CA, mode) * n13
+            b = _col(ctab, wi, iy, w, side, c0 + CT_CB, mode) * n13
             n23 = n13 * n13
             fx, ft, mz = creep_forces(
                 law, xi_x, xi_y, spin, n, a, b,
-                vals[CT_F11] * n23, vals[CT_F22] * n23, vals[CT_F23] * n, vals[CT_F33] * n * n13,
+                _col(ctab, wi, iy, w, side, c0 + CT_F11, mode) * n23,
+                _col(ctab, wi, iy, w, side, c0 + CT_F22, mode) * n23,
+                _col(ctab, wi, iy, w, side, c0 + CT_F23, mode) * n,
+                _col(ctab, wi, iy, w, side, c0 + CT_F33, mode) * n * n13,
                 par,
             )
             # force on the wheel in the track frame
@@ -293,7 +302,7 @@ def wheelset_contact(
                 co[wi, o + CS_XI_X] = xi_x
                 co[wi, o + CS_XI_Y] = xi_y
                 co[wi, o + CS_SPIN] = spin
-                co[wi, o + CS_S] = vals[CT_S]
+                co[wi, o + CS_S] = _col(ctab, wi, iy, w, side, c0 + CT_S, mode)
                 co[wi, o + CS_TAN_ANGLE] = sdt / cdt  # cdt > 0
         co[wi, o + CS_E] = e_max
         # Q on the rail, positive toward the field side; P on the rail, downward
