@@ -175,6 +175,7 @@ def _integrate_height(h_table: np.ndarray, grad: np.ndarray, valid: np.ndarray, 
     return h
 
 
+@njit(cache=True)
 def _hertz_columns(out, r, r_wheel, r_rail, young, poisson, shear):
     """Fill Hertz and unit-load Kalker columns of one point; returns 1 if regularised."""
     a_c, b_c = hertz_curvatures_kernel(r, r_wheel, r_rail)
@@ -212,21 +213,10 @@ def _fill_points(arr, side, perm, r, delta, y_track, y, s_wheel, gap, valid, dz,
             arr[i, side, c0 + CT_GAP] = gap[i, k]
             arr[i, side, c0 + CT_VALID] = 1.0 if valid[i, k] else 0.0
             arr[i, side, c0 + CT_H] = dz[i] + sgn * arm * roll[i]
-            # Hertz and unit-load Kalker constants of the point
-            a_c, b_c = hertz_curvatures_kernel(r[i, k], r_wheel[i, k], r_rail[i, k])
-            if b_c < MIN_CURVATURE_RATIO * a_c:
-                b_c = MIN_CURVATURE_RATIO * a_c
-                if valid[i, k]:
-                    n_reg += 1
-            g, ca, cb = hertz_constants_kernel(a_c, b_c, young, poisson)
-            f11, f22, f23, f33 = creep_coefficients_kernel(ca, cb, shear, poisson)
-            arr[i, side, c0 + CT_GH] = g
-            arr[i, side, c0 + CT_CA] = ca
-            arr[i, side, c0 + CT_CB] = cb
-            arr[i, side, c0 + CT_F11] = f11
-            arr[i, side, c0 + CT_F22] = f22
-            arr[i, side, c0 + CT_F23] = f23
-            arr[i, side, c0 + CT_F33] = f33
+            reg = _hertz_columns(arr[i, side, c0:c0 + N_CT_POINT], r[i, k], r_wheel[i, k],
+                                 r_rail[i, k], young, poisson, shear)
+            if valid[i, k]:
+                n_reg += reg
     return n_reg
 
 
