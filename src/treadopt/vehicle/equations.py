@@ -144,21 +144,6 @@ def disp(q, b, px, py, pz):
 
 
 @njit(cache=True)
-def vel(X, b, px, py, pz):
-    """Velocity (x, y, z) of the point at lever (px, py, pz) of body b.
-
-    Reads the rates in the second half of the full state ``X = [q, v]``
-    directly instead of through a view ``X[NQ:]``.
-    """
-    i = NQ + 6 * b
-    return (
-        X[i] + X[i + 4] * pz - X[i + 5] * py,
-        X[i + 1] + X[i + 5] * px - X[i + 3] * pz,
-        X[i + 2] + X[i + 3] * py - X[i + 4] * px,
-    )
-
-
-@njit(cache=True)
 def add_force(gf, q, b, px, py, pz, fx, fy, fz):
     """Add a force at lever (px, py, pz) of body b (lever rotated with the body)."""
     i = 6 * b
@@ -241,17 +226,18 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
     receives the wheel-rail contact results of every wheelset.  All other
     arguments are work arrays (no allocation in the time loop).  Compiled
     without the NRT (``_nrt=False``): nothing here allocates, and the
-    argument reference counts it would otherwise take are atomic operations
-    that cost ~15 % of the run time.
+    reference counts of its array arguments and views would be atomic
+    operations (with ``wheelset_contact``'s, ~30 % of the run time, measured).
     """
     V = par[P_V]
     g = par[P_G]
     x = par[P_X0] + V * t
     interp_track(trk, par, x, tr)
-    q = X  # positions X[:NQ]; rates X[NQ:] read through vel() and NQ + i (no slices)
+    q = X[:NQ]
+    v = X[NQ:]
     for i in range(NQ):
         gf[i] = 0.0
-        dX[i] = X[NQ + i]
+        dX[i] = v[i]
 
     lc = par[P_LC]
     lt = par[P_LT]
@@ -282,9 +268,9 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
         for c in range(2):
             yn = rcp if c == 0 else -rcp
             ua = disp(q, CAR, lj, yn, hcp - hc)
-            va = vel(X, CAR, lj, yn, hcp - hc)
+            va = disp(v, CAR, lj, yn, hcp - hc)
             ub = disp(q, bol, 0.0, yn, hcp - hb)
-            vb = vel(X, bol, 0.0, yn, hcp - hb)
+            vb = disp(v, bol, 0.0, yn, hcp - hb)
             comp = -(ua[2] - dth * yn - ub[2])
             compd = -(va[2] - dthd * yn - vb[2])
             f_el = par[P_FCP0] + par[P_KCPZ] * comp
@@ -297,9 +283,9 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
             add_force(gf, q, bol, 0.0, yn, hcp - hb, 0.0, 0.0, -fn)
         # lateral constraint of the plate
         ua = disp(q, CAR, lj, 0.0, hcp - hc)
-        va = vel(X, CAR, lj, 0.0, hcp - hc)
+        va = disp(v, CAR, lj, 0.0, hcp - hc)
         ub = disp(q, bol, 0.0, 0.0, hcp - hb)
-        vb = vel(X, bol, 0.0, 0.0, hcp - hb)
+        vb = disp(v, bol, 0.0, 0.0, hcp - hb)
         dyy = ua[1] - e + dth * hcp - ub[1]
         dyyd = va[1] - ed + dthd * hcp - vb[1]
         fy = par[P_KCPY] * dyy + par[P_CCPY] * dyyd
@@ -326,7 +312,7 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
         iu = U_YAW0 + j
         rel = q[6 * CAR + 5] - dh - q[6 * bol + 5]
         m_max = (2.0 / 3.0) * par[P_MUCP] * w_cp * rcp + par[P_MUSB] * f_sb * dsb
-        reld = X[NQ + 6 * CAR + 5] - dhd - X[NQ + 6 * bol + 5]
+        reld = v[6 * CAR + 5] - dhd - v[6 * bol + 5]
         tq = par[P_KPSI] * (rel - U[iu])
         dU[iu] = 0.0
         if tq >= m_max:
@@ -347,9 +333,9 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
             # --- spring nest + wedges between side frame and bolster end ----
             la_y = sg * (ds - dj)
             ua = disp(q, sf, 0.0, la_y, hsp - hsf)
-            va = vel(X, sf, 0.0, la_y, hsp - hsf)
+            va = disp(v, sf, 0.0, la_y, hsp - hsf)
             ub = disp(q, bol, 0.0, sg * ds, hsp - hb)
-            vb = vel(X, bol, 0.0, sg * ds, hsp - hb)
+            vb = disp(v, bol, 0.0, sg * ds, hsp - hb)
             d_x = ua[0] - ub[0]
             d_y = ua[1] - ub[1]
             d_z = ua[2] - ub[2]
@@ -393,9 +379,9 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
                 phd = V * tr[pp + TP_DDH]
                 yn = sg * dj
                 ua = disp(q, sf, lk, 0.0, r0 - hsf)
-                va = vel(X, sf, lk, 0.0, r0 - hsf)
+                va = disp(v, sf, lk, 0.0, r0 - hsf)
                 ub = disp(q, ws, 0.0, yn, 0.0)
-                vb = vel(X, ws, 0.0, yn, 0.0)
+                vb = disp(v, ws, 0.0, yn, 0.0)
                 d_x = ua[0] + ph * yn - ub[0]
                 d_y = ua[1] - pe + pth * r0 - ub[1]
                 d_z = ua[2] - pth * yn - ub[2]
@@ -474,28 +460,29 @@ def rhs(t, X, U, par, mass, inv_m, trk, ctab, dX, Unew, dU, gf, tr, co, rail_buf
                 ir_q = RAIL0 + 4 * wi + 2 * s
                 rail_buf[s] += q[ir_q]
                 rail_buf[2 + s] += q[ir_q + 1]
-                rail_buf[4 + s] += X[NQ + ir_q]
-                rail_buf[6 + s] += X[NQ + ir_q + 1]
+                rail_buf[4 + s] += v[ir_q]
+                rail_buf[6 + s] += v[ir_q + 1]
         i = 6 * ws
+        row = co[wi]
         wheelset_contact(
-            ctab, wi, par, V, kap, q[i + 1], q[i + 2], q[i + 3], q[i + 5],
-            X[NQ + i + 1], X[NQ + i + 2], X[NQ + i + 3], X[NQ + i + 5], X[NQ + i + 4],
-            rail_buf, co,
+            ctab[wi], par, V, kap, q[i + 1], q[i + 2], q[i + 3], q[i + 5],
+            v[i + 1], v[i + 2], v[i + 3], v[i + 5], v[i + 4],
+            rail_buf, row,
         )
         for c in range(6):
-            gf[i + c] += co[wi, c]
+            gf[i + c] += row[c]
         if rail_on:
             for s in range(2):
                 ir_q = RAIL0 + 4 * wi + 2 * s
                 o = CO_SIDE0 + s * N_CO_SIDE
-                gf[ir_q] += -co[wi, o + CS_FYT] - par[P_KRY] * q[ir_q] - par[P_CRY] * X[NQ + ir_q]
+                gf[ir_q] += -row[o + CS_FYT] - par[P_KRY] * q[ir_q] - par[P_CRY] * v[ir_q]
                 gf[ir_q + 1] += (
-                    -co[wi, o + CS_FZT] + p_static - par[P_KRZ] * q[ir_q + 1] - par[P_CRZ] * X[NQ + ir_q + 1]
+                    -row[o + CS_FZT] + p_static - par[P_KRZ] * q[ir_q + 1] - par[P_CRZ] * v[ir_q + 1]
                 )
         # gyroscopic moments of the spinning wheelset
-        omega = V / r0 + X[NQ + i + 4]
-        gf[i + 3] += par[P_IWY] * omega * (X[NQ + i + 5] + V * kap)
-        gf[i + 5] -= par[P_IWY] * omega * (X[NQ + i + 3] + V * tr[N_TS * st + TS_DTHETA])
+        omega = V / r0 + v[i + 4]
+        gf[i + 3] += par[P_IWY] * omega * (v[i + 5] + V * kap)
+        gf[i + 5] -= par[P_IWY] * omega * (v[i + 3] + V * tr[N_TS * st + TS_DTHETA])
 
     # --- gravity and moving-frame (centripetal, reference rotation) terms ----
     for b in range(11):

@@ -113,8 +113,7 @@ def contact_parameters(contact: WheelsetContact, speed: float, creep_law: int,
 def _apply_wheelset(tab, par, sp, V, y, z, roll, yaw, yd, zd, rolld, yawd, spind, out,
                     rail):
     rail[:] = 0.0
-    wheelset_contact(tab.reshape((1,) + tab.shape), 0, par, V, 0.0, y, z, roll, yaw, yd, zd,
-                     rolld, yawd, spind, rail, out.reshape((1, out.shape[0])))
+    wheelset_contact(tab, par, V, 0.0, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, out)
 
 
 @njit(cache=True)

@@ -92,7 +92,7 @@ SIN_FLANGE_ANGLE = math.sin(math.radians(14.0))
 
 
 @njit(cache=True)
-def _point_mode(ctab, wi, iy, w, side, c0):
+def _point_mode(tab, iy, w, side, c0):
     """How a contact point is read at fraction ``w`` between rows iy, iy + 1.
 
     0: the point does not exist here; 1: blend of both rows; 2: row iy only;
@@ -100,8 +100,8 @@ def _point_mode(ctab, wi, iy, w, side, c0):
     bracketing rows, the nearer row is used if it is the valid one (no
     blending of a point with a missing one).
     """
-    v0 = ctab[wi, iy, side, c0 + CT_VALID] > 0.5
-    v1 = ctab[wi, iy + 1, side, c0 + CT_VALID] > 0.5
+    v0 = tab[iy, side, c0 + CT_VALID] > 0.5
+    v1 = tab[iy + 1, side, c0 + CT_VALID] > 0.5
     if v0 and v1:
         return 1
     if v0 and w < 0.5:
@@ -112,13 +112,13 @@ def _point_mode(ctab, wi, iy, w, side, c0):
 
 
 @njit(cache=True)
-def _col(ctab, wi, iy, w, side, c, mode):
+def _col(tab, iy, w, side, c, mode):
     """Column c of the contact table read as ``_point_mode`` says."""
     if mode == 1:
-        return (1.0 - w) * ctab[wi, iy, side, c] + w * ctab[wi, iy + 1, side, c]
+        return (1.0 - w) * tab[iy, side, c] + w * tab[iy + 1, side, c]
     if mode == 2:
-        return ctab[wi, iy, side, c]
-    return ctab[wi, iy + 1, side, c]
+        return tab[iy, side, c]
+    return tab[iy + 1, side, c]
 
 
 @njit(cache=True)
@@ -178,14 +178,13 @@ def creep_forces(law, xi_x, xi_y, phi, n, a, b, f11, f22, f23, f33, par):
 
 @njit(cache=True, _nrt=False)
 def wheelset_contact(
-    ctab, wi, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, co,
+    tab, par, speed, kappa, y, z, roll, yaw, yd, zd, rolld, yawd, spind, rail, out,
 ):
     """Contact forces of one wheelset, in the wheelset's track frame.
 
     Parameters
     ----------
-    ctab : (n_wheelsets, n_y, 2, N_CT) contact tables (layout.CT_*); wi
-        selects this wheelset's (and its row of ``co``).
+    tab : (n_y, 2, N_CT) contact table of this wheelset (layout.CT_*).
     par : packed parameter vector (layout.P_*).
     speed : forward speed V [m/s]; kappa : track curvature [1/m].
     y, z, roll, yaw : wheelset lateral [m], vertical [m], roll [rad] and yaw
@@ -194,16 +193,15 @@ def wheelset_contact(
     rail : (8,) lateral rail position [m] (left, right), vertical position
         [m], lateral rate [m/s], vertical rate [m/s] (irregularity + rail
         deflection).
-    co : (n_wheelsets, N_CO) output rows; row wi receives the generalised
-        forces on the wheelset then per side Q, P, creepages, creep forces,
-        ... (layout.CS_*).
+    out : (N_CO,) output row; generalised forces on the wheelset then per
+        side Q, P, creepages, creep forces, ... (layout.CS_*).
 
-    Whole arrays and indices rather than slices are passed, and the kernel
-    is compiled without the NRT: views and argument reference counts cost
-    atomic operations in the time loop (~30 % of the run time, measured).
+    Compiled without the NRT: the reference counts of its array arguments
+    and views would be atomic operations in the time loop (~30 % of the run
+    time, measured).
     """
-    for i in range(co.shape[1]):
-        co[wi, i] = 0.0
+    for i in range(out.shape[0]):
+        out[i] = 0.0
     r0 = par[P_R0]
     y0 = par[P_Y0]
     dyt = par[P_DYT]
@@ -229,39 +227,39 @@ def wheelset_contact(
         if iy > ny - 2:
             iy = ny - 2
         w = fi - iy
-        if yrel < ctab[wi, iy, side, CT_YLO] or yrel > ctab[wi, iy, side, CT_YHI]:
+        if yrel < tab[iy, side, CT_YLO] or yrel > tab[iy, side, CT_YHI]:
             out_of_range = 1.0
-        co[wi, o + CS_YREL] = yrel
-        co[wi, o + CS_OUT] = out_of_range
+        out[o + CS_YREL] = yrel
+        out[o + CS_OUT] = out_of_range
         e_max = -1e9
         n_best = -1.0
         for point in range(2):
             # geometry first; the Hertz/Kalker columns only for points in contact
             c0 = point * N_CT_POINT
-            mode = _point_mode(ctab, wi, iy, w, side, c0)
+            mode = _point_mode(tab, iy, w, side, c0)
             if mode == 0:
                 continue
-            arm = _col(ctab, wi, iy, w, side, c0 + CT_ARM, mode)
+            arm = _col(tab, iy, w, side, c0 + CT_ARM, mode)
             yc = sgn * arm
-            e = _col(ctab, wi, iy, w, side, c0 + CT_H, mode) + rail[2 + side] - z - yc * roll
+            e = _col(tab, iy, w, side, c0 + CT_H, mode) + rail[2 + side] - z - yc * roll
             if e > e_max:
                 e_max = e
             # contact angle in the track frame (wheel angle plus wheelset roll)
-            sd0 = _col(ctab, wi, iy, w, side, c0 + CT_SIN, mode)
-            cd0 = _col(ctab, wi, iy, w, side, c0 + CT_COS, mode)
+            sd0 = _col(tab, iy, w, side, c0 + CT_SIN, mode)
+            cd0 = _col(tab, iy, w, side, c0 + CT_COS, mode)
             sdt = sd0 + sgn * roll * cd0
             cdt = cd0 - sgn * roll * sd0
-            pen = e * cd0 - _col(ctab, wi, iy, w, side, c0 + CT_GAP, mode)
+            pen = e * cd0 - _col(tab, iy, w, side, c0 + CT_GAP, mode)
             if pen <= 0.0:
                 continue
-            ed = _col(ctab, wi, iy, w, side, c0 + CT_DH, mode) * yreld + rail[6 + side] - zd - yc * rolld
-            dn = pen / _col(ctab, wi, iy, w, side, c0 + CT_GH, mode)
+            ed = _col(tab, iy, w, side, c0 + CT_DH, mode) * yreld + rail[6 + side] - zd - yc * rolld
+            dn = pen / _col(tab, iy, w, side, c0 + CT_GH, mode)
             sq = math.sqrt(dn)
             n_el = dn * sq  # dn ** 1.5 without libm pow (hot)
             n = n_el + cn * ed * cd0
             if n <= 0.0:
                 continue
-            r = _col(ctab, wi, iy, w, side, c0 + CT_R, mode)
+            r = _col(tab, iy, w, side, c0 + CT_R, mode)
             # creepages (Garg & Dukkipati ch. 5, projected on the contact plane)
             vx = speed * (1.0 - kappa * yc) - yc * yawd - omega * r
             vy = yd + r * rolld - speed * yaw - rail[4 + side]
@@ -270,41 +268,41 @@ def wheelset_contact(
             xi_y = (vy * cdt + sgn * vz * sdt) / speed
             spin = (-sgn * omega * sdt + yaw_rate * cdt) / speed
             n13 = cbrt_from(n, sq)  # sq = n_el ** (1/3)
-            a = _col(ctab, wi, iy, w, side, c0 + CT_CA, mode) * n13
-            b = _col(ctab, wi, iy, w, side, c0 + CT_CB, mode) * n13
+            a = _col(tab, iy, w, side, c0 + CT_CA, mode) * n13
+            b = _col(tab, iy, w, side, c0 + CT_CB, mode) * n13
             n23 = n13 * n13
             fx, ft, mz = creep_forces(
                 law, xi_x, xi_y, spin, n, a, b,
-                _col(ctab, wi, iy, w, side, c0 + CT_F11, mode) * n23,
-                _col(ctab, wi, iy, w, side, c0 + CT_F22, mode) * n23,
-                _col(ctab, wi, iy, w, side, c0 + CT_F23, mode) * n,
-                _col(ctab, wi, iy, w, side, c0 + CT_F33, mode) * n * n13,
+                _col(tab, iy, w, side, c0 + CT_F11, mode) * n23,
+                _col(tab, iy, w, side, c0 + CT_F22, mode) * n23,
+                _col(tab, iy, w, side, c0 + CT_F23, mode) * n,
+                _col(tab, iy, w, side, c0 + CT_F33, mode) * n * n13,
                 par,
             )
             # force on the wheel in the track frame
             fy_t = ft * cdt - sgn * n * sdt
             fz_t = sgn * ft * sdt + n * cdt
-            co[wi, 0] += fx
-            co[wi, 1] += fy_t
-            co[wi, 2] += fz_t
-            co[wi, 3] += yc * fz_t + r * fy_t
-            co[wi, 4] += -r * fx - sgn * sdt * mz
-            co[wi, 5] += -yc * fx + cdt * mz
-            co[wi, o + CS_FYT] += fy_t
-            co[wi, o + CS_FZT] += fz_t
-            co[wi, o + CS_FX] += fx
-            co[wi, o + CS_FY] += ft
-            co[wi, o + CS_TGAMMA] += abs(fx * xi_x) + abs(ft * xi_y)
+            out[0] += fx
+            out[1] += fy_t
+            out[2] += fz_t
+            out[3] += yc * fz_t + r * fy_t
+            out[4] += -r * fx - sgn * sdt * mz
+            out[5] += -yc * fx + cdt * mz
+            out[o + CS_FYT] += fy_t
+            out[o + CS_FZT] += fz_t
+            out[o + CS_FX] += fx
+            out[o + CS_FY] += ft
+            out[o + CS_TGAMMA] += abs(fx * xi_x) + abs(ft * xi_y)
             if sd0 > SIN_FLANGE_ANGLE:
-                co[wi, o + CS_NFLANGE] += n
+                out[o + CS_NFLANGE] += n
             if n > n_best:
                 n_best = n
-                co[wi, o + CS_XI_X] = xi_x
-                co[wi, o + CS_XI_Y] = xi_y
-                co[wi, o + CS_SPIN] = spin
-                co[wi, o + CS_S] = _col(ctab, wi, iy, w, side, c0 + CT_S, mode)
-                co[wi, o + CS_TAN_ANGLE] = sdt / cdt  # cdt > 0
-        co[wi, o + CS_E] = e_max
+                out[o + CS_XI_X] = xi_x
+                out[o + CS_XI_Y] = xi_y
+                out[o + CS_SPIN] = spin
+                out[o + CS_S] = _col(tab, iy, w, side, c0 + CT_S, mode)
+                out[o + CS_TAN_ANGLE] = sdt / cdt  # cdt > 0
+        out[o + CS_E] = e_max
         # Q on the rail, positive toward the field side; P on the rail, downward
-        co[wi, o + CS_Q] = -sgn * co[wi, o + CS_FYT]
-        co[wi, o + CS_P] = co[wi, o + CS_FZT]
+        out[o + CS_Q] = -sgn * out[o + CS_FYT]
+        out[o + CS_P] = out[o + CS_FZT]
