@@ -208,7 +208,7 @@ def test_mirror_at_a_section_boundary_takes_the_other_section():
     m = p.mirror()
     assert -0.035 in set(p.breakpoints)
     assert m.height(0.035) == pytest.approx(p.height(np.nextafter(-0.035, -1.0)), abs=1e-15)
-    assert abs(m.height(0.035) - p.height(-0.035)) < 2e-7  # the definition's junction step
+    assert abs(m.height(0.035) - p.height(-0.035)) < 2e-7  # junction step, computed 1.18e-7 m
 
 
 @settings(max_examples=40, deadline=None)
