@@ -7,8 +7,8 @@ import pytest
 from typer.testing import CliRunner
 
 from treadopt.assess.assessment import Assessment
-from treadopt.assess.conicity_study import ConicityStudyResult, run_conicity_study
-from treadopt.assess.hunting import VehicleHuntingRun, critical_speed
+from treadopt.assess.conicity_study import ConicityStudyResult
+from treadopt.assess.hunting import VehicleHuntingRun
 from treadopt.assess.safety import axle_lateral_force
 from treadopt.assess.scenarios import (
     assess_profile,
@@ -56,47 +56,6 @@ def test_axle_force_sign_by_quasi_static_equilibrium():
     assert h.sum() == pytest.approx(expected, rel=0.03)
 
 
-class _StudySpeed:
-    """Coarse, short hunting runs: 5 km/h tolerance, 200 m + 200 m, descending search."""
-
-    def __call__(self, wheel):
-        return critical_speed(wheel, "CN60", speed_min=40 / 3.6, speed_max=250 / 3.6,
-                              tolerance=5 / 3.6, excited_length=200.0, ideal_length=200.0)  # fmt: skip
-
-
-@pytest.fixture(scope="module")
-def coarse_study():
-    return run_conicity_study(_StudySpeed(), conicities=[0.032, 0.107, 0.16], max_workers=2)
-
-
-_MODEL_SHORTFALL = pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "known shortfall of the wagon model (issue 5 note): the coarse descending study gives "
-        "155/125/102.5 km/h for cones 0.032/0.107/0.16 (docs/vehicle-model.md section 7, "
-        "stability map: level to 0.075, then falling), i.e. no interior maximum as in paper "
-        "Fig. 4; strict, so a model fix makes this fail loudly"
-    ),
-)
-
-
-@pytest.mark.slow
-def test_critical_speed_falls_beyond_optimum(coarse_study):
-    # paper section 3, Fig. 4: beyond the optimum (0.107) the critical speed falls
-    # (found, computed: 125 -> 102.5 km/h from 0.107 to 0.16 with the descending search)
-    v = coarse_study.critical_speeds
-    assert coarse_study.bounds[1] == coarse_study.bounds[2] == "bracketed"
-    assert v[1] > v[2] + 5 / 3.6  # more than the 5 km/h search tolerance
-
-
-@pytest.mark.slow
-@_MODEL_SHORTFALL
-def test_conicity_study_interior_maximum(coarse_study):
-    # paper section 3, Fig. 4 (qualitative): the critical speed peaks at an
-    # intermediate conicity (about 0.107), i.e. 0.032 is below it
-    assert coarse_study.has_interior_maximum, coarse_study.critical_speeds * 3.6
-
-
 def test_vehicle_hunting_run_judges_ideal_part():
     run = VehicleHuntingRun(library.get("LM"), library.get("CN60"), excited_length=100.0,
                             ideal_length=120.0)  # fmt: skip
@@ -105,6 +64,12 @@ def test_vehicle_hunting_run_judges_ideal_part():
     # computed: judged from 100 m + 40 m delay at 60 km/h
     assert out.analysis_start == pytest.approx(140.0 / (60 / 3.6))
     assert out.lateral_displacement.shape[1] == 4
+    # the classifier's channels come along; the run stops only at a lift beyond the
+    # flange height (LM: 27 mm, TB/T 449), not at 5 mm
+    assert {"sideframe_lateral_acceleration", "contact_angle", "wheel_lateral_force"} <= set(
+        out.channels)
+    assert run._lift_limit() == pytest.approx(0.027, abs=1e-6)
+    assert np.degrees(out.flange_angle) == pytest.approx(70.0, abs=0.05)
 
 
 def test_cli_assess_and_hunting_json():

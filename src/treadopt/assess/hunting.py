@@ -28,10 +28,11 @@ References
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Protocol
 
@@ -73,13 +74,26 @@ class HuntingRun:
     lateral_displacement : array (n,) or (n, n_wheelsets), m.
     status : "ok", or the simulation status ("derailed", "blew_up", ...),
         which counts as unstable.
-    analysis_start : float, s; start of the ideal-track part that is judged.
+    analysis_start : float, s; start of the ideal-track part that is judged
+        (before it: the excited part).
+    channels : dict or None, further channels of the run (names and shapes of
+        :class:`treadopt.vehicle.SimulationResult`) used by
+        :class:`~treadopt.assess.instability.HuntingClassifier`.
+    distance : array (n,) or None, car-centre position, m.
+    static_wheel_load : array (n_wheelsets, 2) or None, N.
+    flange_angle : float or None, Nadal angle of the wheel's flange, rad.
+    message : str, what the simulation said (failure time and place).
     """
 
     time: np.ndarray
     lateral_displacement: np.ndarray
     status: str = "ok"
     analysis_start: float = 0.0
+    channels: dict | None = None
+    distance: np.ndarray | None = None
+    static_wheel_load: np.ndarray | None = None
+    flange_angle: float | None = None
+    message: str = ""
 
 
 class HuntingModel(Protocol):
@@ -238,6 +252,10 @@ class SpeedTrial:
     growth_per_cycle : float.
     frequency : float, Hz.
     status : simulation status.
+    hunting_class : str, class of a
+        :class:`~treadopt.assess.instability.HuntingClassifier` ("" when
+        judged by the envelope only).
+    criteria : tuple of str, criteria the run violated (classifier only).
     """
 
     speed: float
@@ -246,10 +264,14 @@ class SpeedTrial:
     growth_per_cycle: float
     frequency: float
     status: str
+    hunting_class: str = ""
+    criteria: tuple[str, ...] = ()
 
     @property
     def unstable(self) -> bool:
-        """True unless the motion decayed."""
+        """Classifier: the class is not "stable"; envelope only: the motion did not decay."""
+        if self.hunting_class:
+            return self.hunting_class != "stable"
         return self.verdict != "decaying"
 
 
@@ -315,7 +337,8 @@ def _trial(run: HuntingModel, detector: LimitCycleDetector, speed: float) -> Spe
     r = _as_run(run(speed))
     v = detector.classify_run(r)
     return SpeedTrial(
-        float(speed), v.verdict, v.amplitude, v.growth_per_cycle, v.frequency, r.status
+        float(speed), v.verdict, v.amplitude, v.growth_per_cycle, v.frequency, r.status,
+        getattr(v, "hunting_class", ""), tuple(getattr(v, "criteria", ())),
     )
 
 
@@ -516,6 +539,44 @@ def ramp_down_critical_speed(
     return HuntingResult(v_crit, v_next, v_crit - v_next, "bracketed", "ramp_down")
 
 
+#: Channels a vehicle hunting run keeps for the classifier (others are dropped
+#: so that a run pickles back from a worker cheaply).
+HUNTING_CHANNELS = (
+    "wheelset_lateral_displacement", "wheelset_yaw", "sideframe_lateral_acceleration",
+    "wheel_lateral_force", "wheel_vertical_force", "contact_angle",
+    "carbody_lateral_displacement", "carbody_yaw", "wheel_lift",
+)
+
+
+#: Contact data kept per process for the hunting runs (content-keyed): a seed
+#: ensemble runs the same wheel many times and the tables cost ~0.15 s each.
+CONTACT_CACHE_SIZE = 4
+_contact_cache: dict = {}
+
+
+def _profile_key(profile: Profile) -> bytes:
+    import hashlib
+
+    s, z = profile.sample(1e-4)
+    h = hashlib.blake2b(digest_size=16)
+    for part in (profile.name.encode(), profile.kind.encode(), np.ascontiguousarray(s),
+                 np.ascontiguousarray(z)):
+        h.update(part)
+    return h.digest()
+
+
+def hunting_contact(wheel: Profile, rail: Profile, wagon: WagonParameters):
+    """Wagon contact data of ``wheel`` on ``rail``, kept per process (a few entries)."""
+    from treadopt.vehicle.simulate import wagon_contact
+
+    key = (_profile_key(wheel), _profile_key(rail), wagon)
+    if key not in _contact_cache:
+        while len(_contact_cache) >= CONTACT_CACHE_SIZE:
+            _contact_cache.pop(next(iter(_contact_cache)))
+        _contact_cache[key] = wagon_contact(wheel, rail, wagon=wagon)
+    return _contact_cache[key]
+
+
 @dataclass(frozen=True)
 class VehicleHuntingRun:
     """The paper's hunting test with the treadopt wagon model (picklable).
@@ -525,7 +586,9 @@ class VehicleHuntingRun:
     20 m by the vehicle model, then over ``ideal_length`` of ideal straight
     track.  The wheelset lateral displacements from ``excited_length +
     analysis_delay`` on (car-centre position; the delay covers the fade and
-    the 13.45 m from the leading to the rear wheelset) are judged.
+    the 13.45 m from the leading to the rear wheelset) are judged; the run
+    also returns the channels :class:`~treadopt.assess.instability.HuntingClassifier`
+    reads (:data:`HUNTING_CHANNELS`).
 
     Attributes
     ----------
@@ -534,15 +597,25 @@ class VehicleHuntingRun:
     excited_length : float, m (the paper: 800 m).
     ideal_length : float, m.
     spectrum : str, irregularity spectrum ("fra5": US class 5).
-    seed : int, seed of the irregularity (the same sample at every speed).
+    seed : int, seed of the irregularity (the same sample at every speed;
+        ``run(speed, seed)`` overrides it).
     analysis_delay : float, m.
     creep_law : str, creep law of the vehicle model.
-    lift_limit : float, wheel lift, m, at which the vehicle model stops the
-        run ("lift_off", counted like a derailment: unstable).
+    lift_limit : float or None, wheel lift, m, at which the vehicle model
+        stops the run ("lift_off": the flange is above the rail head, a
+        derailment).  None: the wheel's flange height (EN 15313 Sh; 27 mm
+        for LM).  A lift above 5 mm that stays below it is a safety event
+        of the classifier, not a stop.
+    step_scale : float, factor on the vehicle model's automatic RK4 step
+        (0.5 = step halving, for the robustness check).
+    perturbation : float, relative change of the excitation (the
+        irregularity is multiplied by ``1 + perturbation``); 1e-9 probes the
+        sensitivity to the initial state of the ideal-track part.
 
     References
     ----------
     .. [1] The paper section 3; dynamics.md section 5.1 item 4.
+    .. [2] EN 15313:2016 (flange height Sh).
     """
 
     wheel: Profile
@@ -554,7 +627,9 @@ class VehicleHuntingRun:
     seed: int = 1
     analysis_delay: float = 40.0
     creep_law: str = "she"
-    lift_limit: float = 0.005
+    lift_limit: float | None = None
+    step_scale: float = 1.0
+    perturbation: float = 0.0
 
     def __post_init__(self) -> None:
         if not self.excited_length > 0:
@@ -562,18 +637,47 @@ class VehicleHuntingRun:
         if not self.ideal_length > self.analysis_delay:
             raise InputError("ideal_length", self.ideal_length,
                              f"> analysis_delay = {self.analysis_delay:g} m")  # fmt: skip
+        if self.lift_limit is not None and not 0 < self.lift_limit <= 0.05:
+            raise InputError("lift_limit", self.lift_limit, "(0, 0.05] m or None")
+        if not 0.05 <= self.step_scale <= 1.0:
+            raise InputError("step_scale", self.step_scale, "0.05 ... 1")
+        if not (math.isfinite(self.perturbation) and abs(self.perturbation) < 1e-3):
+            raise InputError("perturbation", self.perturbation, "|value| < 1e-3")
 
-    def __call__(self, speed: float) -> HuntingRun:
-        """Run at ``speed`` (m/s) and return the wheelset lateral displacements."""
+    def _lift_limit(self) -> float:
+        if self.lift_limit is not None:
+            return float(self.lift_limit)
+        from treadopt.profiles.measures import flange_height
+
+        return float(min(max(flange_height(self.wheel), 1e-3), 0.05))
+
+    def __call__(self, speed: float, seed: int | None = None) -> HuntingRun:
+        """Run at ``speed`` (m/s) on the irregularity ``seed`` (default ``self.seed``)."""
+        from treadopt.assess.instability import flange_angle
+        from treadopt.vehicle.simulate import automatic_step
+
+        seed = int(self.seed if seed is None else seed)
         line = Line((Straight(self.excited_length + self.ideal_length),), name="hunting")
-        irr = synthesize(self.spectrum, self.excited_length, int(self.seed))
-        res = simulate(self.wagon, self.wheel, self.rail, line, irr, float(speed),
-                       creep_law=self.creep_law, lift_limit=self.lift_limit)  # fmt: skip
-        y = res.channels["wheelset_lateral_displacement"] if res.time.size else np.zeros((0, 4))
+        irr = synthesize(self.spectrum, self.excited_length, seed)
+        if self.perturbation:
+            k = 1.0 + float(self.perturbation)
+            irr = replace(irr, vertical_left=irr.vertical_left * k,
+                          vertical_right=irr.vertical_right * k,
+                          lateral_left=irr.lateral_left * k, lateral_right=irr.lateral_right * k)
+        wagon = WagonParameters() if self.wagon is None else self.wagon
+        contact = hunting_contact(self.wheel, self.rail, wagon)
+        step = None
+        if self.step_scale != 1.0:
+            step = self.step_scale * min(automatic_step(wagon, c, float(speed)) for c in contact)
+        res = simulate(wagon, None, None, line, irr, float(speed), contact=contact,
+                       creep_law=self.creep_law, lift_limit=self._lift_limit(), step=step)
+        n = res.time.size
+        y = res.channels["wheelset_lateral_displacement"] if n else np.zeros((0, 4))
+        channels = {k: v for k, v in res.channels.items() if k in HUNTING_CHANNELS}
         start = (self.excited_length + self.analysis_delay) / float(speed)
-        if res.status == "ok" and res.time.size < 4:
-            return HuntingRun(res.time, y, "too_short", start)
-        return HuntingRun(res.time, y, res.status, start)
+        status = "too_short" if res.status == "ok" and n < 4 else res.status
+        return HuntingRun(res.time, y, status, start, channels, res.distance,
+                          res.static_wheel_load, flange_angle(self.wheel), res.message)
 
 
 def critical_speed(

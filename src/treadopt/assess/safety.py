@@ -46,6 +46,7 @@ __all__ = [
     "wheel_unloading_limit",
     "axle_lateral_force_limit",
     "prudhomme_limit",
+    "nadal_limit",
     "derailment_coefficient_from_result",
     "wheel_unloading_ratio_from_result",
     "axle_lateral_force_from_result",
@@ -231,6 +232,44 @@ def prudhomme_limit(axle_load: float, alpha: float = 0.85) -> float:
     if not 0 < alpha <= 1:
         raise InputError("alpha", alpha, "0 < alpha <= 1")
     return alpha * (10.0e3 + float(axle_load) / 3.0)
+
+
+def nadal_limit(flange_angle: float, friction: float = 0.3) -> float:
+    """Nadal's flange-climb limit of the wheel force ratio Y/Q.
+
+    ``(tan(gamma) - mu) / (1 + mu tan(gamma))``: above it the friction at
+    the flange contact can no longer hold the wheel from climbing the rail
+    (planar equilibrium at the flange contact, zero angle of attack; at
+    small angles of attack the limit is conservative).
+
+    Parameters
+    ----------
+    flange_angle : float, largest contact angle of the flange, rad
+        (0 < gamma < pi/2; S1002, LMA and LM: 70 degrees).
+    friction : float, flange friction coefficient mu (>= 0; default 0.3,
+        dry rail; the limit falls as mu rises).
+
+    Returns
+    -------
+    float, dimensionless (70 degrees, mu 0.3: 1.342).
+
+    References
+    ----------
+    .. [1] M. J. Nadal, Locomotives a vapeur, Collection Encyclopedie
+       Scientifique, Bibliotheque de Mecanique Appliquee et Genie, vol. 186,
+       O. Doin, Paris, 1908.
+    .. [2] B. Marquis, R. Greif, "Application of Nadal limit in the
+       prediction of wheel climb derailment", Proc. ASME/ASCE/IEEE Joint
+       Rail Conference, JRC2011-56064, 2011 (accuracy against angle of attack).
+    """
+    g = float(flange_angle)
+    if not (np.isfinite(g) and 0.0 < g < np.pi / 2):
+        raise InputError("flange_angle", flange_angle, "0 < angle < pi/2 rad")
+    mu = float(friction)
+    if not (np.isfinite(mu) and mu >= 0.0):
+        raise InputError("friction", friction, ">= 0")
+    t = np.tan(g)
+    return float((t - mu) / (1.0 + mu * t))
 
 
 def _assessed(

@@ -1,0 +1,208 @@
+"""Classification of hunting runs: constructed records and short wagon runs of known class."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from treadopt.assess.hunting import HuntingRun, VehicleHuntingRun, find_critical_speed
+from treadopt.assess.instability import (
+    CLASSES,
+    HuntingClassifier,
+    HuntingOutcome,
+    flange_angle,
+)
+from treadopt.assess.safety import nadal_limit, prudhomme_limit
+from treadopt.errors import InputError
+from treadopt.profiles import library
+
+FS = 200.0
+SPEED = 25.0
+P0 = 29.87e3  # static wheel load of the paper's wagon [N] (dynamics.md 2.2: 59.74 kN / 2)
+
+
+def record(duration=40.0, start=15.0, y_amp=0.0, y_freq=2.5, decay=0.0, cb_amp=0.0,
+           cb_freq=None, sf_amp=0.0, sum_y=0.0, flank=False, status="ok", excited_yq=0.0,
+           lift=None):
+    """A HuntingRun with sinusoidal channels.
+
+    Wheelset lateral displacement ``y_amp exp(-decay t) sin(2 pi f t)``; with
+    ``flank`` the wheel on the excursion side is in flange-flank contact
+    (60 degrees) whenever |y| > 0.9 y_amp, else at 3 degrees; side-frame
+    acceleration and the sum Y of every wheelset sinusoids of amplitude
+    ``sf_amp`` [m/s^2] and ``sum_y`` [N]; on the excited part (t < start)
+    the right wheels carry ``excited_yq`` Q/P in flank contact.
+    """
+    t = np.arange(int(duration * FS)) / FS
+    n = t.size
+    w = 2 * np.pi * y_freq * t
+    y1 = y_amp * np.exp(-decay * t) * np.sin(w)
+    y = np.repeat(y1[:, None], 4, axis=1)
+    angle = np.full((n, 4, 2), math.radians(3.0))
+    if flank and y_amp > 0:
+        angle[y1 > 0.9 * y_amp, :, 0] = math.radians(60.0)
+        angle[y1 < -0.9 * y_amp, :, 1] = math.radians(60.0)
+    q = np.zeros((n, 4, 2))
+    q[:, :, 0] = 0.5 * sum_y * np.sin(w)[:, None]
+    q[:, :, 1] = -0.5 * sum_y * np.sin(w)[:, None]
+    p = np.full((n, 4, 2), P0)
+    exc = t < start
+    if excited_yq:
+        q[exc, :, 1] = excited_yq * P0
+        angle[exc, :, 1] = math.radians(60.0)
+    sf = np.repeat(np.repeat((sf_amp * np.sin(w))[:, None, None], 2, axis=1), 2, axis=2)
+    cbw = 2 * np.pi * (cb_freq or y_freq) * t
+    ch = {"wheelset_lateral_displacement": y, "contact_angle": angle, "wheel_lateral_force": q,
+          "wheel_vertical_force": p, "sideframe_lateral_acceleration": sf,
+          "carbody_lateral_displacement": cb_amp * np.sin(cbw)}
+    if lift is not None:
+        ch["wheel_lift"] = np.full((n, 4, 2), 0.0)
+        ch["wheel_lift"][n // 10, 0, 0] = lift
+    if status != "ok":  # the run stopped at 2/3 of the excited part
+        keep = t < 2 * start / 3
+        t, y = t[keep], y[keep]
+        ch = {k: v[keep] for k, v in ch.items()}
+    return HuntingRun(t, y, status, start, ch, SPEED * t, np.full((4, 2), P0),
+                      math.radians(70.0), "")
+
+
+@pytest.mark.parametrize(("kwargs", "cls", "criteria"), [
+    # decays from 8 mm: stable
+    (dict(y_amp=8e-3, decay=0.3), "stable", ()),
+    # the issue's 1-2 mm, 2 Hz friction limit cycle: sustained but no criterion -> stable
+    (dict(y_amp=1.5e-3, y_freq=2.0, sf_amp=2.0, sum_y=4e3), "stable", ()),
+    # 9.4 mm reaching the flanks every half-cycle, sum Y 20 kN (rms 14.1 > 12.7 kN)
+    (dict(y_amp=9.4e-3, y_freq=3.0, flank=True, sum_y=20e3, cb_amp=4e-3), "flange_to_flange",
+     ("flange_to_flange", "en14363_sum_y")),
+    # side frames at 10 m/s^2 (> 8, every peak): GB/T 5599 bogie criterion
+    (dict(y_amp=5e-3, y_freq=3.0, sf_amp=10.0, cb_amp=1e-3), "bogie_hunting", ("gbt5599_bogie",)),
+    # car body 12 mm at 1.2 Hz over 5 mm wheelsets, sum Y over the limit
+    (dict(y_amp=5e-3, y_freq=1.2, cb_amp=12e-3, sum_y=20e3), "carbody_sway", ("en14363_sum_y",)),
+    # the same car body at 3 Hz is dragged by bogie hunting, not sway
+    (dict(y_amp=5e-3, y_freq=3.0, cb_amp=12e-3, sum_y=20e3), "bogie_hunting", ("en14363_sum_y",)),
+])
+def test_constructed_records(kwargs, cls, criteria):
+    out = HuntingClassifier().classify_run(record(**kwargs))
+    assert out.hunting_class == cls, out
+    assert set(out.criteria) == set(criteria)
+    assert out.unstable == (cls != "stable")
+    # computed: half the Prud'homme limit for P0 = 59.74 kN, 0.85 (10 + P0/3) / 2 = 12.71 kN
+    if np.isfinite(out.sum_y_limit):
+        assert out.sum_y_limit == pytest.approx(0.5 * prudhomme_limit(2 * P0), rel=1e-12)
+        assert out.sum_y_limit == pytest.approx(12.71e3, abs=10)
+
+
+def test_small_limit_cycle_reports_its_amplitude_and_frequency():
+    out = HuntingClassifier().classify_run(record(y_amp=1.5e-3, y_freq=2.0))
+    assert out.verdict == "limit_cycle" and out.hunting_class == "stable"
+    assert out.amplitude == pytest.approx(1.5e-3, rel=0.02)  # constructed
+    assert out.frequency == pytest.approx(2.0, rel=0.02)
+
+
+def test_failure_on_the_excited_part():
+    derailed = HuntingClassifier().classify_run(record(y_amp=9e-3, status="derailed"))
+    assert derailed.hunting_class == "excited_track_failure" and derailed.part == "excited"
+    assert derailed.criteria == ("derailment",) and derailed.failed and derailed.unstable
+    lifted = HuntingClassifier().classify_run(record(status="lift_off"))
+    assert lifted.criteria == ("lift_beyond_flange",)
+    # Q/P 1.40 held in flank contact exceeds Nadal's 1.342 (70 degrees, mu 0.3) over 2 m
+    climb = HuntingClassifier().classify_run(record(y_amp=8e-3, decay=0.3, excited_yq=1.40))
+    assert climb.hunting_class == "excited_track_failure" and climb.criteria == ("flange_climb",)
+    assert climb.nadal_ratio == pytest.approx(1.40 / nadal_limit(math.radians(70.0)), rel=1e-6)
+    # 1.30 stays below it: the ideal part decides (decaying: stable)
+    safe = HuntingClassifier().classify_run(record(y_amp=8e-3, decay=0.3, excited_yq=1.30))
+    assert safe.hunting_class == "stable" and safe.nadal_ratio < 1
+
+
+def test_wheel_lift_is_a_safety_event_not_a_failure():
+    out = HuntingClassifier().classify_run(record(y_amp=8e-3, decay=0.3, lift=6e-3))
+    assert out.hunting_class == "stable" and out.events == ("wheel_lift>5mm",)
+    assert out.max_wheel_lift == pytest.approx(6e-3)
+    assert HuntingClassifier().classify_run(record(lift=4e-3)).events == ()
+
+
+def test_envelope_only_record_is_not_called_stable_when_sustained():
+    t = np.arange(8000) / FS
+    run = HuntingRun(t, 5e-3 * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
+    assert HuntingClassifier().classify_run(run).hunting_class == "undetermined"
+    decayed = HuntingRun(t, 5e-3 * np.exp(-t) * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
+    assert HuntingClassifier().classify_run(decayed).hunting_class == "stable"
+
+
+def test_outcome_json_and_validation():
+    out = HuntingClassifier().classify_run(record(y_amp=9e-3, status="derailed"))
+    d = out.to_dict()
+    assert d["hunting_class"] == "excited_track_failure" and d["amplitude"] is None  # inf
+    assert d["unstable"] is True
+    with pytest.raises(InputError, match="hunting_class"):
+        HuntingOutcome("wobbly", "decaying", 0.0, 0.0, 0, 0.0)
+    with pytest.raises(InputError, match="judge_length"):
+        HuntingClassifier(judge_length=0.0)
+    assert set(CLASSES) >= {"bogie_hunting", "carbody_sway", "flange_to_flange",
+                            "excited_track_failure"}
+
+
+def test_nadal_limit_and_flange_angle():
+    # Nadal 1908: (tan g - mu) / (1 + mu tan g); 70 degrees, mu 0.3 (computed 1.3416)
+    assert nadal_limit(math.radians(70.0), 0.3) == pytest.approx(1.3416, abs=1e-4)
+    assert nadal_limit(math.radians(70.0), 0.0) == pytest.approx(math.tan(math.radians(70.0)))
+    with pytest.raises(InputError, match="flange_angle"):
+        nadal_limit(math.radians(95.0))
+    # LM (TB/T 449) and S1002 have a 70 degree flange flank (profile definitions)
+    for name in ("LM", "S1002"):
+        assert math.degrees(flange_angle(library.get(name))) == pytest.approx(70.0, abs=0.05)
+
+
+# --------------------------------------------------------------------------
+# short wagon runs whose class is known (150 m excited + 250 m ideal track)
+# --------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def lm_run():
+    return VehicleHuntingRun(library.get("LM"), library.get("CN60"), excited_length=150.0,
+                             ideal_length=250.0)
+
+
+def test_subcritical_run_is_stable(lm_run):
+    # LM at 60 km/h: far below the model's hunting onset (85-95 km/h, docs/critical-speed.md)
+    out = HuntingClassifier().classify_run(lm_run(60 / 3.6, 1))
+    assert out.hunting_class == "stable" and out.verdict == "decaying"
+
+
+def test_far_above_critical_speed_hunts_flange_to_flange(lm_run):
+    # LM at 120 km/h: every seed in the model's stability map hunts between the flanges
+    # (~9.4 mm at ~3 Hz, the flangeway clearance of LM/CN60 is 9-10 mm: computed from the
+    # contact table, where the contact angle jumps from 22 to 48 degrees)
+    out = HuntingClassifier().classify_run(lm_run(120 / 3.6, 1))
+    assert out.hunting_class == "flange_to_flange" and "flange_to_flange" in out.criteria
+    assert 8e-3 < out.amplitude < 11e-3 and 2.0 < out.frequency < 4.0
+
+
+def test_cone_far_above_its_critical_speed_hunts():
+    # cone of conicity 0.107 at 160 km/h (the model's stability map: seeds start to hunt
+    # at 115-140 km/h): a bogie limit cycle near the flanges (9.1 mm, 2.8 Hz on seed 1,
+    # unchanged by a 1e-9 change of the excitation; found), judged on the ideal track
+    from treadopt.assess.conicity_study import cone_slope_for_conicity
+
+    cone = library.conical_tread(cone_slope_for_conicity(0.107))
+    run = VehicleHuntingRun(cone, library.get("CN60"), excited_length=150.0, ideal_length=250.0)
+    out = HuntingClassifier().classify_run(run(160 / 3.6, 1))
+    assert out.hunting_class in ("bogie_hunting", "flange_to_flange") and not out.failed
+    assert out.amplitude > 5e-3 and out.criteria
+
+
+def test_run_that_derails_on_the_excited_part(lm_run):
+    # LM at 170 km/h leaves its contact table within the first 150 m of FRA class 5 track
+    out = HuntingClassifier().classify_run(lm_run(170 / 3.6, 1))
+    assert out.hunting_class == "excited_track_failure" and out.part == "excited"
+    assert out.criteria[0] in ("derailment", "lift_beyond_flange", "flange_climb")
+
+
+def test_classifier_in_the_speed_search(lm_run):
+    res = find_critical_speed(lm_run, 60 / 3.6, 120 / 3.6, tolerance=30 / 3.6,
+                              detector=HuntingClassifier())
+    # computed: 60 km/h stable, 120 km/h flange-to-flange, 90 km/h decides the bracket
+    assert res.bound == "bracketed"
+    assert {e.hunting_class for e in res.evidence} <= set(CLASSES)
+    assert res.evidence[1].hunting_class == "flange_to_flange"
