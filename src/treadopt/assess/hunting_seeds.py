@@ -1,0 +1,466 @@
+"""Critical hunting speed over an ensemble of irregularity seeds.
+
+With dry friction the wagon has co-existing attractors: at one speed some
+irregularity samples leave it on a hunting limit cycle and others let it
+settle, and single runs move by several km/h between seeds or under a
+change of the step.  A critical speed from one sample is therefore a draw,
+not a property of the design.  :func:`seed_critical_speed` runs the hunting
+test (any ``model(speed, seed) -> HuntingRun``, judged by
+:class:`~treadopt.assess.instability.HuntingClassifier`) for N seeds on a
+grid of speeds over the whole range (so that instability windows below the
+upper boundary show), refines the two boundaries by bisection, and reports
+
+* ``v50``: the speed at which the share of seeds ending unstable crosses
+  0.5 (the lowest evaluated speed with share >= 0.5 whose evaluated
+  neighbour below has share < 0.5, bracketed to ``tolerance``), with the
+  Wilson score interval of the share at every speed;
+* ``v_any``: the lowest speed with any unstable seed (the conservative
+  figure, consistent with co-existing attractors), bracketed to
+  ``tolerance``;
+* ``v_fail``: the lowest grid speed with an excited-track failure (safety,
+  not stability; not refined);
+* the same two statistics over the ideal-track judgements only (excited-
+  track failures left out of the share), ``v50_ideal`` and ``v_any_ideal``;
+* every per-seed outcome (class, amplitude, frequency, criteria).
+
+"Unstable" is the classifier's: every class but ``stable``, including
+excited-track failures and undetermined runs.  The speeds tried and the
+results depend only on the inputs, not on the number of worker processes.
+
+References
+----------
+.. [1] E. B. Wilson, "Probable inference, the law of succession, and
+   statistical inference", J. Am. Stat. Assoc. 22 (1927) 209-212.
+.. [2] H. True, "Multiple attractors and critical parameters and how to find
+   them numerically: the right, the wrong and the gambling way", Vehicle
+   System Dynamics 51(3) (2013) 443-459.
+.. [3] O. Polach, "On non-linear methods of bogie stability assessment using
+   computer simulations", Proc. IMechE F 220 (2006) 13-27.
+.. [4] S. Iwnicki, S. Stichel, A. Orlova, M. Hecht, "Dynamics of railway
+   freight vehicles", Vehicle System Dynamics 53(7) (2015) 995-1033.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from treadopt.assess._io import json_safe, write_json_atomic
+from treadopt.assess.hunting import SpeedTrial
+from treadopt.errors import InputError
+
+__all__ = [
+    "STATISTICS",
+    "SeedRun",
+    "SpeedLevel",
+    "SeedCriticalSpeed",
+    "wilson_interval",
+    "seed_critical_speed",
+]
+
+#: Statistics a :class:`SeedCriticalSpeed` can report as its critical speed.
+STATISTICS = ("conservative", "median")
+_Z95 = 1.959963984540054  # two-sided 95 % normal quantile
+
+
+def wilson_interval(k: int, n: int, z: float = _Z95) -> tuple[float, float]:
+    """Wilson score interval of a binomial share k/n (default 95 %).
+
+    Returns (0, 1) for n = 0.
+
+    References
+    ----------
+    .. [1] Wilson 1927.
+    """
+    if n < 0 or not 0 <= k <= n:
+        raise InputError("k, n", (k, n), "0 <= k <= n")
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    z2 = z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class SeedRun:
+    """Outcome of the hunting test at one speed on one irregularity seed.
+
+    ``speed`` m/s, ``amplitude`` m (inf: failed before the ideal part),
+    ``frequency`` Hz; the rest as in
+    :class:`~treadopt.assess.instability.HuntingOutcome`.
+    """
+
+    speed: float
+    seed: int
+    hunting_class: str
+    unstable: bool
+    verdict: str
+    amplitude: float
+    frequency: float
+    criteria: tuple[str, ...] = ()
+    events: tuple[str, ...] = ()
+    status: str = "ok"
+
+    @property
+    def failed(self) -> bool:
+        """True for an excited-track failure."""
+        return self.hunting_class == "excited_track_failure"
+
+    def to_dict(self) -> dict:
+        return json_safe({"speed": self.speed, "speed_kmh": self.speed * 3.6, "seed": self.seed,
+                          "class": self.hunting_class, "unstable": self.unstable,
+                          "verdict": self.verdict, "amplitude_mm": self.amplitude * 1e3,
+                          "frequency_hz": self.frequency, "criteria": list(self.criteria),
+                          "events": list(self.events), "status": self.status})
+
+
+@dataclass(frozen=True)
+class SpeedLevel:
+    """All seeds at one speed."""
+
+    speed: float
+    runs: tuple[SeedRun, ...]
+
+    @property
+    def n(self) -> int:
+        return len(self.runs)
+
+    @property
+    def n_unstable(self) -> int:
+        return sum(r.unstable for r in self.runs)
+
+    @property
+    def n_failed(self) -> int:
+        return sum(r.failed for r in self.runs)
+
+    @property
+    def share(self) -> float:
+        """Share of seeds ending unstable (failures and undetermined included)."""
+        return self.n_unstable / self.n if self.n else float("nan")
+
+    @property
+    def share_ideal(self) -> float:
+        """Unstable share among the seeds judged on the ideal track (nan if none)."""
+        judged = self.n - self.n_failed
+        return (self.n_unstable - self.n_failed) / judged if judged else float("nan")
+
+    @property
+    def wilson(self) -> tuple[float, float]:
+        return wilson_interval(self.n_unstable, self.n)
+
+    @property
+    def classes(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for r in self.runs:
+            out[r.hunting_class] = out.get(r.hunting_class, 0) + 1
+        return out
+
+    def to_dict(self) -> dict:
+        lo, hi = self.wilson
+        return json_safe({"speed": self.speed, "speed_kmh": self.speed * 3.6, "n": self.n,
+                          "n_unstable": self.n_unstable, "n_failed": self.n_failed,
+                          "share_unstable": self.share, "wilson95": [lo, hi],
+                          "share_unstable_ideal": self.share_ideal, "classes": self.classes,
+                          "runs": [r.to_dict() for r in self.runs]})
+
+
+def _crossing(levels: Sequence[SpeedLevel], hit: Callable[[SpeedLevel], bool]
+              ) -> tuple[float | None, float | None, str]:
+    """(lowest level that hits, the level below it, bound) over sorted levels."""
+    for i, lv in enumerate(levels):
+        if hit(lv):
+            if i == 0:
+                return lv.speed, None, "below_range"
+            return lv.speed, levels[i - 1].speed, "bracketed"
+    return (levels[-1].speed if levels else None), (levels[-1].speed if levels else None), \
+        "above_range"
+
+
+def _any(lv: SpeedLevel) -> bool:
+    return lv.n_unstable > 0
+
+
+def _half(lv: SpeedLevel) -> bool:
+    return lv.share >= 0.5
+
+
+def _any_ideal(lv: SpeedLevel) -> bool:
+    return lv.n_unstable - lv.n_failed > 0
+
+
+def _half_ideal(lv: SpeedLevel) -> bool:
+    return lv.share_ideal >= 0.5
+
+
+@dataclass(frozen=True)
+class SeedCriticalSpeed:
+    """Critical hunting speed from a seed ensemble (see the module docstring).
+
+    Attributes
+    ----------
+    seeds : tuple of int
+    levels : tuple of SpeedLevel, by speed.
+    tolerance : float, bracket width of the refined boundaries, m/s.
+    statistic : "conservative" (``critical_speed`` = ``v_any``, the default)
+        or "median" (``v50``).
+    grid : tuple of float, the grid speeds, m/s.
+    complete : bool, False if the scan stopped at the first unstable level
+        (a stability check, :func:`seed_critical_speed` ``stop_at_unstable``).
+    """
+
+    seeds: tuple[int, ...]
+    levels: tuple[SpeedLevel, ...]
+    tolerance: float
+    statistic: str = "conservative"
+    grid: tuple[float, ...] = ()
+    complete: bool = True
+    method: str = field(default="seed_scan")
+
+    def __post_init__(self) -> None:
+        if self.statistic not in STATISTICS:
+            raise InputError("statistic", self.statistic, " | ".join(STATISTICS))
+
+    # -- the statistics -----------------------------------------------------------
+    @property
+    def v_any(self) -> float | None:
+        """Lowest evaluated speed with any unstable seed (speed_max if none), m/s."""
+        return _crossing(self.levels, _any)[0]
+
+    @property
+    def v_any_bound(self) -> str:
+        return _crossing(self.levels, _any)[2]
+
+    @property
+    def v50(self) -> float | None:
+        """Lowest evaluated speed where the unstable share reaches 0.5, m/s."""
+        return _crossing(self.levels, _half)[0]
+
+    @property
+    def v50_bound(self) -> str:
+        return _crossing(self.levels, _half)[2]
+
+    @property
+    def v_any_ideal(self) -> float | None:
+        return _crossing(self.levels, _any_ideal)[0]
+
+    @property
+    def v50_ideal(self) -> float | None:
+        return _crossing(self.levels, _half_ideal)[0]
+
+    @property
+    def v_fail(self) -> float | None:
+        """Lowest evaluated speed with an excited-track failure (None if none), m/s."""
+        return next((lv.speed for lv in self.levels if lv.n_failed), None)
+
+    @property
+    def windows(self) -> tuple[tuple[float, float], ...]:
+        """Speed ranges (first, last evaluated speed) with unstable seeds below a
+        fully stable speed: instability windows under the upper boundary."""
+        out, start, prev = [], None, None
+        for lv in self.levels:
+            if _any(lv):
+                start = lv.speed if start is None else start
+                prev = lv.speed
+            elif start is not None:
+                out.append((start, prev))
+                start = None
+        return tuple(out)
+
+    # -- HuntingResult-compatible view ------------------------------------------
+    @property
+    def critical_speed(self) -> float:
+        """The chosen statistic (``statistic``), m/s."""
+        v = self.v_any if self.statistic == "conservative" else self.v50
+        return float("nan") if v is None else float(v)
+
+    @property
+    def bound(self) -> str:
+        """"bracketed", "below_range" (unstable at the lowest speed) or
+        "above_range" (stable at every speed tried) of the chosen statistic."""
+        return self.v_any_bound if self.statistic == "conservative" else self.v50_bound
+
+    @property
+    def critical_speed_kmh(self) -> float:
+        return self.critical_speed * 3.6
+
+    @property
+    def stable_speed(self) -> float | None:
+        hit = _any if self.statistic == "conservative" else _half
+        return _crossing(self.levels, hit)[1]
+
+    @property
+    def evidence(self) -> tuple[SpeedTrial, ...]:
+        """Every run as a SpeedTrial (speed order, then seed)."""
+        return tuple(SpeedTrial(r.speed, r.verdict, r.amplitude, 0.0, r.frequency, r.status,
+                                r.hunting_class, r.criteria)
+                     for lv in self.levels for r in lv.runs)
+
+    @property
+    def n_runs(self) -> int:
+        return sum(lv.n for lv in self.levels)
+
+    def to_dict(self) -> dict:
+        """Strict-JSON form (SI, with km/h copies of the speeds)."""
+        def kmh(v):
+            return None if v is None else v * 3.6
+
+        return json_safe({
+            "format": "treadopt.seed_critical_speed/1",
+            "method": self.method,
+            "statistic": self.statistic,
+            "critical_speed": self.critical_speed,
+            "critical_speed_kmh": self.critical_speed_kmh,
+            "bound": self.bound,
+            "seeds": list(self.seeds),
+            "n_seeds": len(self.seeds),
+            "tolerance": self.tolerance,
+            "complete": self.complete,
+            "v_any_kmh": kmh(self.v_any), "v_any_bound": self.v_any_bound,
+            "v50_kmh": kmh(self.v50), "v50_bound": self.v50_bound,
+            "v_any_ideal_kmh": kmh(self.v_any_ideal), "v50_ideal_kmh": kmh(self.v50_ideal),
+            "v_fail_kmh": kmh(self.v_fail),
+            "windows_kmh": [[a * 3.6, b * 3.6] for a, b in self.windows],
+            "grid_kmh": [v * 3.6 for v in self.grid],
+            "n_runs": self.n_runs,
+            "levels": [lv.to_dict() for lv in self.levels],
+        })
+
+    def save_json(self, path: str | os.PathLike) -> Path:
+        """Write :meth:`to_dict` (atomic)."""
+        return write_json_atomic(path, self.to_dict())
+
+
+class _Job:
+    """Picklable (speed, seed) -> SeedRun of a model and a classifier."""
+
+    def __init__(self, model, classifier):
+        self.model, self.classifier = model, classifier
+
+    def __call__(self, job: tuple[float, int]) -> SeedRun:
+        speed, seed = job
+        o = self.classifier.classify_run(self.model(speed, seed))
+        return SeedRun(float(speed), int(seed), o.hunting_class, bool(o.unstable), o.verdict,
+                       float(o.amplitude), float(o.frequency), tuple(o.criteria),
+                       tuple(getattr(o, "events", ())), getattr(o, "status", "ok"))
+
+
+def seed_critical_speed(
+    model: Callable[[float, int], object],
+    seeds: Sequence[int],
+    speed_min: float,
+    speed_max: float,
+    grid_step: float = 10.0 / 3.6,
+    tolerance: float = 1.0 / 3.6,
+    classifier: object | None = None,
+    max_workers: int = 1,
+    progress: Callable[[SeedRun], None] | None = None,
+    statistic: str = "conservative",
+    refine: bool = True,
+    stop_at_unstable: bool = False,
+    top_levels: int = 2,
+) -> SeedCriticalSpeed:
+    """Seed-ensemble critical speed (see the module docstring).
+
+    Parameters
+    ----------
+    model : callable ``model(speed, seed) -> HuntingRun`` (picklable when
+        ``max_workers > 1``), e.g. :class:`~treadopt.assess.hunting.VehicleHuntingRun`.
+    seeds : irregularity seeds (the same at every speed).
+    speed_min, speed_max : float, range, m/s; the grid runs from
+        ``speed_min`` in steps of ``grid_step`` and always includes
+        ``speed_max``.
+    grid_step : float, m/s (10 km/h).
+    tolerance : float, bracket width of the refined ``v_any`` and ``v50``,
+        m/s (1 km/h).
+    classifier : default :class:`~treadopt.assess.instability.HuntingClassifier`.
+    max_workers : local processes over the (speed, seed) runs.
+    progress : callback with every finished SeedRun.
+    statistic : "conservative" or "median", what ``critical_speed`` reports.
+    refine : bisect ``v_any`` and ``v50`` inside their grid step.
+    stop_at_unstable : evaluate the grid from the top speed down and stop
+        after the first speed with an unstable seed (a stability check: "is
+        every seed stable up to ``speed_max``?"); implies no refinement.
+    top_levels : int, the upward grid stops after this many consecutive
+        speeds at which every seed is unstable (0: run the whole grid).
+        Windows are instability below the upper boundary; a return to
+        stability above it is not searched for.
+
+    Returns
+    -------
+    SeedCriticalSpeed
+    """
+    from treadopt.assess.instability import HuntingClassifier
+
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds or len(set(seeds)) != len(seeds):
+        raise InputError("seeds", seeds, "distinct integers, at least one")
+    if not (0 < speed_min <= speed_max and math.isfinite(speed_max)):
+        raise InputError("speed_min, speed_max", (speed_min, speed_max), "0 < min <= max, m/s")
+    if not grid_step > 0 or not tolerance > 0:
+        raise InputError("grid_step, tolerance", (grid_step, tolerance), "> 0 m/s")
+    if int(max_workers) != max_workers or max_workers < 1:
+        raise InputError("max_workers", max_workers, "integer >= 1")
+    if statistic not in STATISTICS:
+        raise InputError("statistic", statistic, " | ".join(STATISTICS))
+    job = _Job(model, classifier or HuntingClassifier())
+    n_grid = int(math.floor((speed_max - speed_min) / grid_step + 1e-9))
+    grid = [float(speed_min + k * grid_step) for k in range(n_grid + 1)]
+    if speed_max - grid[-1] > 1e-9:
+        grid.append(float(speed_max))
+    runs: dict[float, SpeedLevel] = {}
+    pool = ProcessPoolExecutor(max_workers) if max_workers > 1 else None
+
+    def evaluate(speeds: Sequence[float]) -> None:
+        todo = [(v, s) for v in speeds if v not in runs for s in seeds]
+        out = pool.map(job, todo) if pool is not None else map(job, todo)
+        got: dict[float, list[SeedRun]] = {}
+        for r in out:
+            got.setdefault(r.speed, []).append(r)
+            if progress is not None:
+                progress(r)
+        for v, rs in got.items():
+            runs[v] = SpeedLevel(v, tuple(rs))
+
+    def levels() -> list[SpeedLevel]:
+        return [runs[v] for v in sorted(runs)]
+
+    def bisect(hit: Callable[[SpeedLevel], bool]) -> None:
+        while True:
+            hi, lo, bound = _crossing(levels(), hit)
+            if bound != "bracketed" or hi - lo <= tolerance * (1 + 1e-9):
+                return
+            evaluate([0.5 * (lo + hi)])
+
+    complete = True
+    try:
+        if stop_at_unstable:
+            for v in reversed(grid):
+                evaluate([v])
+                if runs[v].n_unstable:
+                    complete = v == grid[0]
+                    break
+        else:
+            # upwards in batches of levels; above ``top_levels`` consecutive
+            # all-unstable levels the rest of the grid is not run
+            per = max(1, math.ceil(2 * max_workers / len(seeds)))
+            full = 0
+            for k in range(0, len(grid), per):
+                evaluate(grid[k:k + per])
+                for v in grid[k:k + per]:
+                    full = full + 1 if runs[v].n_unstable == runs[v].n else 0
+                if top_levels and full >= top_levels:
+                    break
+            if refine:
+                bisect(_any)
+                bisect(_half)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    return SeedCriticalSpeed(seeds, tuple(levels()), float(tolerance), statistic, tuple(grid),
+                             complete)

@@ -1,0 +1,127 @@
+"""Seed-ensemble critical speed: grid, refinement, windows, Wilson intervals (synthetic models)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import pytest
+
+from treadopt.assess.hunting_seeds import SeedCriticalSpeed, seed_critical_speed, wilson_interval
+from treadopt.assess.instability import HuntingOutcome
+from treadopt.errors import InputError
+
+KMH = 1 / 3.6
+
+
+@dataclass(frozen=True)
+class Onsets:
+    """Seed s hunts at and above ``onset[s]`` km/h; optionally an isolated window
+    [w0, w1] km/h where seed 1 hunts; ``fail_above`` km/h: excited-track failure."""
+
+    onset: tuple = (100.0, 110.0, 120.0, 130.0, 140.0)
+    window: tuple | None = None
+    fail_above: float = 1e9
+
+    def __call__(self, speed, seed):
+        v = speed * 3.6
+        if v >= self.fail_above:
+            return "fail"
+        hunts = v >= self.onset[seed - 1] - 1e-9
+        if self.window is not None and seed == 1 and self.window[0] <= v <= self.window[1]:
+            hunts = True
+        return "hunt" if hunts else "calm"
+
+
+class Judge:
+    """Stand-in classifier of the strings returned by :class:`Onsets`."""
+
+    def classify_run(self, run):
+        cls = {"fail": "excited_track_failure", "hunt": "bogie_hunting", "calm": "stable"}[run]
+        return HuntingOutcome(cls, "limit_cycle" if run == "hunt" else "decaying",
+                              8e-3 if run == "hunt" else 0.0, 1.0, 12, 2.5)
+
+
+def scan(model=None, **kw):
+    args = dict(seeds=(1, 2, 3, 4, 5), speed_min=60 * KMH, speed_max=180 * KMH,
+                grid_step=20 * KMH, tolerance=1 * KMH, classifier=Judge())
+    args.update(kw)
+    return seed_critical_speed(model or Onsets(), **args)
+
+
+def test_wilson_interval():
+    # Wilson 1927, z = 1.96: 0/10 -> (0, 0.2775); 5/10 -> (0.2366, 0.7634) (computed)
+    assert wilson_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(InputError):
+        wilson_interval(3, 2)
+
+
+def test_conservative_and_median_speeds():
+    res = scan()
+    # constructed onsets 100..140 km/h: any seed from 100, share 0.6 >= 0.5 from 120
+    assert res.v_any_bound == "bracketed" and res.v50_bound == "bracketed"
+    assert 100.0 - 1e-9 <= res.v_any * 3.6 <= 101.0
+    assert 120.0 - 1e-9 <= res.v50 * 3.6 <= 121.0
+    assert res.critical_speed == res.v_any and res.statistic == "conservative"
+    assert 99.0 <= res.stable_speed * 3.6 < 100.0
+    med = scan(statistic="median")
+    assert med.critical_speed == med.v50
+    lv = {round(x.speed * 3.6, 6): x for x in res.levels}
+    assert lv[140.0].share == 1.0 and lv[120.0].share == pytest.approx(0.6)
+    assert lv[120.0].wilson == wilson_interval(3, 5)
+    assert res.windows == () and res.v_fail is None
+
+
+def test_grid_covers_the_range_and_stops_above_the_boundary():
+    res = scan(refine=False, top_levels=2)
+    grid = [round(v * 3.6, 6) for v in res.grid]
+    assert grid == [60, 80, 100, 120, 140, 160, 180]
+    # all seeds hunt at 140 and 160 km/h: 180 km/h is not run
+    assert sorted(round(x.speed * 3.6, 6) for x in res.levels) == [60, 80, 100, 120, 140, 160]
+    full = scan(refine=False, top_levels=0)
+    assert len(full.levels) == 7 and full.n_runs == 35
+
+
+def test_window_below_the_upper_boundary_shows():
+    # seed 1 also hunts in an isolated 55-65 km/h window: the grid point 60 finds it,
+    # 80 km/h is stable again
+    res = scan(Onsets(window=(55.0, 65.0)), speed_min=40 * KMH, refine=False)
+    assert [tuple(round(v * 3.6) for v in w) for w in res.windows] == [(60, 60)]
+    assert res.v_any * 3.6 == pytest.approx(60.0)  # conservative: the window counts
+    assert res.v50 * 3.6 == pytest.approx(120.0)
+
+
+def test_failures_are_unstable_and_kept_apart():
+    res = scan(Onsets(fail_above=150.0), refine=False, top_levels=0)
+    assert res.v_fail * 3.6 == pytest.approx(160.0)
+    lv = res.levels[-1]
+    assert lv.n_failed == 5 and lv.share == 1.0
+    assert lv.share_ideal != lv.share_ideal  # nan: no seed judged on the ideal track
+    assert res.levels[-1].classes == {"excited_track_failure": 5}
+    assert res.v_any_ideal == res.v_any  # the hunting onsets are below the failures
+
+
+def test_ranges_json_and_determinism():
+    low = scan(speed_min=120 * KMH, refine=False)
+    assert low.v_any_bound == "below_range" and low.v_any * 3.6 == pytest.approx(120.0)
+    high = scan(speed_max=90 * KMH)
+    assert high.v_any_bound == "above_range" and high.bound == "above_range"
+    d = json.loads(json.dumps(scan().to_dict(), allow_nan=False))
+    assert d["format"] == "treadopt.seed_critical_speed/1" and d["n_seeds"] == 5
+    assert d["levels"][0]["runs"][0]["class"] == "stable"
+    assert scan(max_workers=2) == scan()  # same speeds and outcomes with 2 processes
+    with pytest.raises(InputError, match="seeds"):
+        scan(seeds=(1, 1))
+    with pytest.raises(InputError, match="statistic"):
+        scan(statistic="mean")
+
+
+def test_stability_check_stops_at_the_first_unstable_speed():
+    ok = scan(speed_max=90 * KMH, grid_step=10 * KMH, stop_at_unstable=True)
+    assert ok.v_any_bound == "above_range" and ok.complete
+    bad = scan(speed_max=130 * KMH, grid_step=10 * KMH, stop_at_unstable=True)
+    # from the top: 130 km/h has unstable seeds, nothing below it is run
+    assert [round(x.speed * 3.6) for x in bad.levels] == [130] and not bad.complete
+    assert isinstance(bad, SeedCriticalSpeed) and bad.v_any_bound == "below_range"
