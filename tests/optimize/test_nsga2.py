@@ -543,6 +543,7 @@ def test_profile_design_problem_front(profile_problem):
     f = profile_problem.evaluate_batch(point.x[None]).objective[0]
     assert point.weighted == pytest.approx(f, rel=1e-12)
     table = res.pareto_front_table()
-    assert table.columns[-2:] == ("f", "conicity")
-    np.testing.assert_allclose(table.data[0, -1], point.values[-1])  # best row first
+    assert table.columns[-3:] == ("f", "conicity", "f_std")
+    k = res.value_names.index("conicity")
+    np.testing.assert_allclose(table.data[0, -2], point.values[k])  # best row first
     assert res.history.feasible_share[0] < 1.0  # computed: random Table 4 designs often fail g1

@@ -181,12 +181,57 @@ def test_failed_simulation_is_inferior_and_logged(base1, lam1, caplog):
     assert "derailed" in caplog.text
 
 
+@dataclass(frozen=True)
+class FakeSeedScenarios:
+    """Stand-in seed-ensemble runner: seed k scales the straight-track acceleration by k."""
+
+    seeds: tuple = (1, 2, 3)
+    fail_seed: int = 0
+
+    @property
+    def n_seeds(self) -> int:
+        return len(self.seeds)
+
+    def __call__(self, scenarios, wheel, rail, geometry):
+        for seed in self.seeds:
+            for scenario in scenarios:
+                run = fake_run(scenario, wheel, "derailed" if seed == self.fail_seed else "ok")
+                run.channels["wheelset_lateral_acceleration"] *= seed
+                yield run
+
+
+def test_seed_ensemble_objective_is_the_seed_mean(base1, lam1):
+    cfg = replace(base1, runner=FakeSeedScenarios(), best_conicity=lam1)
+    ev = evaluate_design(FEASIBLE_1, cfg)
+    wheel = design_profile(FEASIBLE_1, cfg)
+    per_seed = []
+    for k in (1, 2, 3):
+        straight = fake_run("paper-straight", wheel)
+        straight.channels["wheelset_lateral_acceleration"] *= k
+        per_seed.append(paper_objective(straight, fake_run("paper-curve", wheel)).f)
+    # computed: mean and sample standard deviation of the three seeds' objectives
+    assert ev.status == "ok" and ev.f == pytest.approx(np.mean(per_seed), rel=1e-12)
+    assert ev.f_std == pytest.approx(np.std(per_seed, ddof=1), rel=1e-12)
+    assert ev.f1 == pytest.approx(2 * amplitude_of(wheel) / np.sqrt(2), rel=1e-6)  # mean of 1,2,3
+    # one derailed seed makes the design inferior
+    bad = evaluate_design(FEASIBLE_1, replace(cfg, runner=FakeSeedScenarios(fail_seed=2)))
+    assert bad.f == np.inf and bad.status == "failed:paper-straight:derailed"
+
+
+def test_vehicle_scenarios_seed_options():
+    one = VehicleScenarios(options=(("seed", 4),))
+    many = VehicleScenarios(options=(("seeds", (1, 2, 3)), ("length_scale", 0.25)))
+    assert one.seeds == (4,) and one.n_seeds == 1
+    assert many.seeds == (1, 2, 3) and many.n_seeds == 3
+    assert pickle.loads(pickle.dumps(many)) == many
+
+
 def test_guide_infeasible_orders_near_misses(base1, lam1):
     cfg = replace(base1, guide_infeasible=True)
     batch = ProfileDesignProblem(cfg).evaluate_batch(np.array([FEASIBLE_1, G1_CASE1]))
     # computed: violation = distance of lambda beyond 0.117; no profile -> 1.0
     np.testing.assert_allclose(batch.violation, [lam1 - 0.117, 1.0])
-    assert batch.value_names == ("f1", "f2", "f3", "f4", "f5", "conicity")
+    assert batch.value_names == ("f1", "f2", "f3", "f4", "f5", "conicity", "f_std")
 
 
 def test_config_validation_and_pickling(base1):
@@ -208,8 +253,9 @@ def test_mpga_on_profile_problem(base1, lam1):
     ga = MPGAConfig(n_populations=2, population_size=6, max_generations=2)
     ref = minimize(problem, ga, seed=1, backend=SerialBackend())
     assert ref.n_evaluations == 12 + 2 * 2 * 5  # N*P + N*NSel*gen, NSel = floor(5.4+0.5)
-    assert ref.feasible and ref.best_status == "ok" and ref.value_names[-1] == "conicity"
-    assert abs(ref.best_values[-1] - lam1) < 0.006  # g3 band
+    k = ref.value_names.index("conicity")
+    assert ref.feasible and ref.best_status == "ok"
+    assert abs(ref.best_values[k] - lam1) < 0.006  # g3 band
     assert 0 < ref.history.feasible_share.min() < 1  # computed: both kinds occur (seed 1)
 
 

@@ -72,6 +72,7 @@ __all__ = [
     "design_profile",
     "design_conicity",
     "evaluate_design",
+    "seed_objectives",
 ]
 
 logger = logging.getLogger("treadopt.optimize")
@@ -88,7 +89,7 @@ CASE_BOUNDS = {
     1: ((0.085, 0.400, -0.0259), (0.140, 0.700, -0.0251)),
     2: ((0.400, -0.0105, 0.000757), (0.700, -0.008, 0.001)),
 }
-VALUE_NAMES = ("f1", "f2", "f3", "f4", "f5", "conicity")
+VALUE_NAMES = ("f1", "f2", "f3", "f4", "f5", "conicity", "f_std")
 # With guide_infeasible: violation of individuals without a usable profile or
 # run; far above any conicity distance, so they rank below every g3 miss.
 _NO_PROFILE_VIOLATION = 1.0
@@ -104,9 +105,11 @@ class ProfileEvaluation(NamedTuple):
 
     ``f`` is the paper's objective (Eq. 21, dimensionless); ``f1 ... f5`` the
     terms of Eq. 20 in SI (f1 m/s^2, f2 ride index, f3 Q/P, f4 dP/P, f5 N);
-    ``conicity`` the equivalent conicity at 3 mm.  For an inferior individual
-    ``f`` is inf and the quantities not computed are NaN (``status`` says
-    why).
+    ``conicity`` the equivalent conicity at 3 mm.  Over a seed ensemble
+    (:attr:`VehicleScenarios.seeds`) ``f`` and ``f1 ... f5`` are the means
+    over the seeds and ``f_std`` the standard deviation of f between them
+    (0 for one seed).  For an inferior individual ``f`` is inf and the
+    quantities not computed are NaN (``status`` says why).
     """
 
     f: float
@@ -117,11 +120,12 @@ class ProfileEvaluation(NamedTuple):
     f5: float
     status: str
     conicity: float
+    f_std: float = 0.0
 
 
 def _inferior(status: str, conicity: float = float("nan")) -> ProfileEvaluation:
     nan = float("nan")
-    return ProfileEvaluation(float("inf"), nan, nan, nan, nan, nan, status, conicity)
+    return ProfileEvaluation(float("inf"), nan, nan, nan, nan, nan, status, conicity, nan)
 
 
 @dataclass(frozen=True)
@@ -134,22 +138,47 @@ class VehicleScenarios:
     :func:`treadopt.vehicle.run_scenario` (same irregularity seed for every
     individual: common random numbers).
 
+    With the option ``seeds`` (a tuple of irregularity seeds) every
+    scenario runs once per seed, seed by seed (``seed 1: straight, curve;
+    seed 2: straight, curve; ...``): the objective is then the mean over a
+    seed ensemble, on the same seeds for every individual.
+
     Attributes
     ----------
     options : tuple of (str, object)
-        Keyword options of ``run_scenario`` (``seed``, ``length_scale`` for
-        short test tracks, ``wagon``, ``creep_law`` ...), as pairs so the
-        runner stays hashable and picklable.
+        Keyword options of ``run_scenario`` (``seed`` or ``seeds``,
+        ``length_scale`` for short test tracks, ``wagon``, ``creep_law``
+        ...), as pairs so the runner stays hashable and picklable.
     """
 
     options: tuple[tuple[str, Any], ...] = ()
 
+    @property
+    def seeds(self) -> tuple[int, ...]:
+        """Irregularity seeds of the runs (``seeds``, else ``(seed,)``)."""
+        options = dict(self.options)
+        if "seeds" in options:
+            return tuple(int(v) for v in options["seeds"])
+        return (options.get("seed", 1),)
+
+    @property
+    def n_seeds(self) -> int:
+        """Number of seeds each scenario is run on."""
+        return len(self.seeds)
+
     def __call__(self, scenarios: Sequence[str], wheel: Profile, rail: Profile,
                  geometry: WheelsetGeometry | None) -> Iterator[Any]:
         options = dict(self.options)
+        seeds = options.pop("seeds", None)
         contact = wagon_contact(wheel, rail, geometry=geometry, wagon=options.get("wagon"))
-        for name in scenarios:
-            yield run_scenario(name, contact=contact, **options)
+        if seeds is None:
+            for name in scenarios:
+                yield run_scenario(name, contact=contact, **options)
+            return
+        options.pop("seed", None)
+        for seed in seeds:
+            for name in scenarios:
+                yield run_scenario(name, contact=contact, seed=int(seed), **options)
 
 
 @dataclass(frozen=True)
@@ -334,32 +363,69 @@ def evaluate_design(x: np.ndarray, config: ProfileDesignConfig) -> ProfileEvalua
     lo, hi = config.conicity_limits
     if not lo < conicity < hi:
         return _inferior("infeasible:g3", conicity)
-    results = []
+    values, status = seed_objectives(wheel, config)
+    if status != OK:
+        logger.warning("x=%s: %s", np.asarray(x).tolist(), status)
+        return _inferior(status, conicity)
+    f = np.array([v.f for v in values])
+    terms = np.mean([v.terms for v in values], axis=0)
+    f_std = float(f.std(ddof=1)) if f.size > 1 else 0.0
+    return ProfileEvaluation(float(f.mean()), *map(float, terms), OK, conicity, f_std)
+
+
+def seed_objectives(wheel: Profile, config: ProfileDesignConfig,
+                    keep: Callable[[int, str, Any], None] | None = None
+                    ) -> tuple[list[Any], str]:
+    """The objective of ``wheel`` on every seed of the runner (paper Eqs. 20-21).
+
+    Runs the scenarios of ``config`` with ``config.runner`` (one straight and
+    one curve run per seed of ``runner.n_seeds``, default 1) and evaluates
+    :func:`~treadopt.assess.objective.paper_objective` per seed.  The first
+    failed run ends the evaluation (the next run is not started): a design
+    that derails on one seed of the ensemble is inferior.
+
+    Parameters
+    ----------
+    wheel : Profile
+    config : ProfileDesignConfig
+    keep : callable ``keep(seed_index, scenario, result)``, optional
+        Called with every finished run (e.g. to save the results).
+
+    Returns
+    -------
+    (values, status) : list of ObjectiveValue (one per seed) and ``"ok"``,
+    or ``[]`` and the failure status (``"failed:<scenario>:<status>"``).
+    """
+    n_seeds = int(getattr(config.runner, "n_seeds", 1))
     runs = iter(config.runner(config.scenarios, wheel, library.get(config.rail),
                               config.geometry))
+    values = []
     try:
-        for scenario in config.scenarios:
-            try:
-                result = next(runs)
-            except (SimulationError, ContactError) as exc:
-                logger.warning("%s failed for x=%s: %s", scenario, np.asarray(x).tolist(), exc)
-                return _inferior(f"failed:{scenario}:{type(exc).__name__}", conicity)
-            status = getattr(result, "status", None)
-            if status != "ok":  # derailed, lift_off, blew_up: the next run is not started
-                logger.warning("%s: status %s for x=%s (%s)", scenario, status,
-                               np.asarray(x).tolist(), getattr(result, "message", ""))
-                return _inferior(f"failed:{scenario}:{status}", conicity)
-            results.append(result)
+        for k in range(n_seeds):
+            results = []
+            for scenario in config.scenarios:
+                try:
+                    result = next(runs)
+                except (SimulationError, ContactError) as exc:
+                    return [], f"failed:{scenario}:{type(exc).__name__}"
+                status = getattr(result, "status", None)
+                if status != "ok":  # derailed, lift_off, blew_up: the next run is not started
+                    logger.warning("%s: status %s (%s)", scenario, status,
+                                   getattr(result, "message", ""))
+                    return [], f"failed:{scenario}:{status}"
+                if keep is not None:
+                    keep(k, scenario, result)
+                results.append(result)
+            value = paper_objective(results[0], results[1], config.weights, config.normalisers,
+                                    config.processing, config.curve_section)
+            if value.status != OK or not np.isfinite(value.f):
+                return [], f"failed:objective:{value.status}"
+            values.append(value)
     finally:
         close = getattr(runs, "close", None)  # a generator: stop it cleanly
         if close is not None:
             close()
-    value = paper_objective(results[0], results[1], config.weights, config.normalisers,
-                            config.processing, config.curve_section)
-    if value.status != OK or not np.isfinite(value.f):
-        logger.warning("objective failed for x=%s: %s", np.asarray(x).tolist(), value.status)
-        return _inferior(f"failed:objective:{value.status}", conicity)
-    return ProfileEvaluation(float(value.f), *map(float, value.terms), OK, conicity)
+    return values, OK
 
 
 @dataclass(frozen=True)
@@ -411,7 +477,7 @@ class ProfileDesignProblem:
             objective=np.array([e.f for e in evals], dtype=float),
             status=np.array([e.status for e in evals], dtype=object),
             violation=violation,
-            values=np.array([[e.f1, e.f2, e.f3, e.f4, e.f5, e.conicity] for e in evals],
+            values=np.array([[e.f1, e.f2, e.f3, e.f4, e.f5, e.conicity, e.f_std] for e in evals],
                             dtype=float).reshape(len(evals), len(VALUE_NAMES)),
             value_names=VALUE_NAMES,
         )
