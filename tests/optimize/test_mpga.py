@@ -243,3 +243,22 @@ def test_function_problem_errors_are_inferior(caplog):
         res = minimize(problem, MPGAConfig(max_generations=20), seed=0)
     assert res.feasible and res.best_x[0] >= 0.5
     assert "error:SimulationError" in caplog.text
+
+
+def test_ranking_lists_the_best_distinct_feasible_designs():
+    # the ranking is drawn from every design the run evaluated (the cache): best first,
+    # distinct, led by the overall optimum, each objective the problem's own value
+    problem = benchmark_problem("hartmann3")
+    res = minimize(problem, MPGAConfig(max_generations=10), seed=2)
+    from treadopt.optimize.mpga import RANKING_SIZE
+
+    k = res.ranking_f.size
+    assert 1 < k <= RANKING_SIZE and res.ranking_x.shape == (k, 3)
+    assert np.all(np.diff(res.ranking_f) >= 0)
+    assert res.ranking_f[0] == res.best_f
+    np.testing.assert_array_equal(res.ranking_x[0], res.best_x)
+    assert len({tuple(x) for x in res.ranking_x}) == k
+    np.testing.assert_allclose(problem.evaluate_batch(res.ranking_x[:5]).objective,
+                               res.ranking_f[:5], rtol=1e-12)
+    none = minimize(Constant(0.0, status="failed:derailed"), MPGAConfig(mg=2), seed=3)
+    assert none.ranking_f.size == 0

@@ -118,6 +118,10 @@ class EvaluationCache:
             float(batch.violation[j]), tuple(float(v) for v in batch.values[j]),
         )
 
+    def items(self) -> list[tuple[bytes, CachedEntry]]:
+        """All stored (key, entry) pairs in insertion order."""
+        return list(self._entries.items())
+
     def status_counts(self) -> dict[str, int]:
         """Number of distinct stored chromosomes per status."""
         counts: dict[str, int] = {}

@@ -62,7 +62,7 @@ import numpy as np
 from treadopt.errors import ConfigError, InputError
 from treadopt.optimize import operators as ops
 from treadopt.optimize.backends import Backend, SerialBackend
-from treadopt.optimize.base import EvaluationBatch, Problem, check_bounds
+from treadopt.optimize.base import OK, EvaluationBatch, Problem, check_bounds
 from treadopt.optimize.cache import EvaluationCache, chromosome_keys
 from treadopt.optimize.checkpoint import read_checkpoint, write_checkpoint, write_csv_rows
 
@@ -354,6 +354,12 @@ class MPGAResult:
         ``"interrupted"``.
     seed : int
         Seed of the run.
+    ranking_x, ranking_f, ranking_values : numpy.ndarray
+        The best distinct feasible designs evaluated in the whole run (up to
+        :data:`RANKING_SIZE`), best first: ``(k, D)`` decoded designs, their
+        objectives and extra outputs.  A caller that must reject the optimum
+        for a reason outside the objective (e.g. a stability check) goes
+        down this ranking.
     """
 
     best_x: np.ndarray
@@ -373,6 +379,13 @@ class MPGAResult:
     pm: np.ndarray
     stop_reason: str
     seed: int
+    ranking_x: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    ranking_f: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    ranking_values: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+
+
+#: Length of :attr:`MPGAResult.ranking_x` (best distinct feasible designs kept).
+RANKING_SIZE = 50
 
 
 @dataclass
@@ -671,7 +684,23 @@ class MPGA:
             history=History.from_records(s.records, self.config.n_populations),
             elite_x=self._decode(elite_chrom), elite_f=np.array(elite_f, dtype=float),
             pc=s.pc.copy(), pm=s.pm.copy(), stop_reason=s.stop_reason, seed=s.seed,
+            **self._ranking(s),
         )
+
+    def _ranking(self, s: _State) -> dict:
+        """The best distinct feasible designs of the cache, best first."""
+        n_bits = s.chrom.shape[2]
+        feasible = [(e.objective, k, e) for k, e in s.cache.items()
+                    if e.status == OK and e.violation <= 0 and np.isfinite(e.objective)]
+        feasible.sort(key=lambda t: (t[0], t[1]))
+        top = feasible[:RANKING_SIZE]
+        if not top:
+            return {}
+        chrom = np.stack([np.unpackbits(np.frombuffer(k, dtype=np.uint8))[:n_bits]
+                          for _, k, _ in top])
+        return {"ranking_x": self._decode(chrom),
+                "ranking_f": np.array([f for f, _, _ in top], dtype=float),
+                "ranking_values": np.array([e.values for _, _, e in top], dtype=float)}
 
     # -- main loop --------------------------------------------------------
 
