@@ -141,7 +141,11 @@ class VehicleScenarios:
     With the option ``seeds`` (a tuple of irregularity seeds) every
     scenario runs once per seed, seed by seed (``seed 1: straight, curve;
     seed 2: straight, curve; ...``): the objective is then the mean over a
-    seed ensemble, on the same seeds for every individual.
+    seed ensemble, on the same seeds for every individual.  The option
+    ``lift_limit="flange_height"`` stops a run only when a wheel lifts by
+    more than its flange height (EN 15313 Sh: the flange is then above the
+    rail head), not at the vehicle model's default 5 mm (the EN 14363
+    twist-test limit, a safety figure rather than a derailment).
 
     Attributes
     ----------
@@ -170,6 +174,10 @@ class VehicleScenarios:
                  geometry: WheelsetGeometry | None) -> Iterator[Any]:
         options = dict(self.options)
         seeds = options.pop("seeds", None)
+        if options.get("lift_limit") == "flange_height":
+            from treadopt.profiles.measures import flange_height
+
+            options["lift_limit"] = float(min(max(flange_height(wheel), 1e-3), 0.05))
         contact = wagon_contact(wheel, rail, geometry=geometry, wagon=options.get("wagon"))
         if seeds is None:
             for name in scenarios:
