@@ -258,6 +258,13 @@ class ConicityStudyResult:
         y = -3 / +3 mm.
     rail : str, rail name.
     amplitude : float, m.
+    hunting : tuple of dict, per tread the critical-speed result as JSON
+        (a seed ensemble: its per-seed outcomes, classes and statistics;
+        empty if the critical-speed function gives no ``to_dict``).
+    statistic : str, what ``critical_speeds`` are ("conservative",
+        "median", or "" for a single-sample search).
+    conservative_speeds, median_speeds : arrays (n,) or None, m/s, the two
+        seed-ensemble statistics of every tread (None without an ensemble).
     """
 
     slopes: np.ndarray
@@ -269,6 +276,10 @@ class ConicityStudyResult:
     z2: tuple[float, float]
     rail: str = "CN60"
     amplitude: float = NOMINAL_AMPLITUDE
+    hunting: tuple = ()
+    statistic: str = ""
+    conservative_speeds: np.ndarray | None = None
+    median_speeds: np.ndarray | None = None
 
     @property
     def best_conicity(self) -> float:
@@ -299,6 +310,12 @@ class ConicityStudyResult:
             "best_conicity": self.best_conicity,
             "z1": list(self.z1),
             "z2": list(self.z2),
+            "statistic": self.statistic,
+            "conservative_speeds": (None if self.conservative_speeds is None
+                                    else [float(v) for v in self.conservative_speeds]),
+            "median_speeds": (None if self.median_speeds is None
+                              else [float(v) for v in self.median_speeds]),
+            "hunting": list(self.hunting),
         }
 
     def save_json(self, path: str | os.PathLike) -> Path:
@@ -321,7 +338,15 @@ class ConicityStudyResult:
             z2=(float(d["z2"][0]), float(d["z2"][1])),
             rail=str(d["rail"]),
             amplitude=float(d["amplitude"]),
+            hunting=tuple(d.get("hunting", ())),
+            statistic=str(d.get("statistic", "")),
+            conservative_speeds=_optional_array(d.get("conservative_speeds")),
+            median_speeds=_optional_array(d.get("median_speeds")),
         )
+
+
+def _optional_array(values) -> np.ndarray | None:
+    return None if values is None else np.asarray(values, dtype=float)
 
 
 CriticalSpeedFn = Callable[[Profile], HuntingResult]
@@ -379,6 +404,12 @@ def run_conicity_study(
     speeds = np.array([res.critical_speed for res in results])
     best = best_conicity(actual, speeds)
     z1, z2 = contact_points_3mm(wheels[best], r, geometry, amplitude)
+    ensemble = all(hasattr(res, "v_any") for res in results)
+
+    def stat(name):
+        return np.array([getattr(res, name) for res in results], dtype=float) if ensemble \
+            else None
+
     return ConicityStudyResult(
         slopes=slopes,
         conicities=actual,
@@ -389,4 +420,8 @@ def run_conicity_study(
         z2=z2,
         rail=r.name,
         amplitude=amplitude,
+        hunting=tuple(res.to_dict() for res in results if hasattr(res, "to_dict")),
+        statistic=str(getattr(results[0], "statistic", "")) if ensemble else "",
+        conservative_speeds=stat("v_any"),
+        median_speeds=stat("v50"),
     )

@@ -44,7 +44,7 @@ from treadopt.assess.signals import check_signal
 from treadopt.errors import InputError
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
-from treadopt.track import Line, Straight, synthesize
+from treadopt.track import Line, Straight, lateral_kink, synthesize
 from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.simulate import simulate
 
@@ -597,8 +597,18 @@ class VehicleHuntingRun:
     excited_length : float, m (the paper: 800 m).
     ideal_length : float, m.
     spectrum : str, irregularity spectrum ("fra5": US class 5).
-    seed : int, seed of the irregularity (the same sample at every speed;
-        ``run(speed, seed)`` overrides it).
+    seed : int or "kink", seed of the irregularity (the same sample at
+        every speed; ``run(speed, seed)`` overrides it).  "kink": instead of
+        an irregularity sample, a single lateral kink of both rails
+        (``kink_amplitude`` over ``kink_wavelength`` at 20 m), the large
+        initial offset that puts the wheelsets into flange contact and so
+        onto a co-existing large limit cycle (the recommended "large offset"
+        initial state; a small excitation can miss that cycle and make the
+        critical speed come out too high, Polach 2006).
+    kink_amplitude, kink_wavelength : float, m (15 mm over 10 m, a choice:
+        1.5 times the 9-10 mm flangeway clearance of LM/CN60, so that the
+        wheelsets reach flange contact; 10 mm did not put LM onto its
+        limit cycle below 100 km/h, found).
     analysis_delay : float, m.
     creep_law : str, creep law of the vehicle model.
     lift_limit : float or None, wheel lift, m, at which the vehicle model
@@ -630,6 +640,8 @@ class VehicleHuntingRun:
     lift_limit: float | None = None
     step_scale: float = 1.0
     perturbation: float = 0.0
+    kink_amplitude: float = 0.015
+    kink_wavelength: float = 10.0
 
     def __post_init__(self) -> None:
         if not self.excited_length > 0:
@@ -651,14 +663,19 @@ class VehicleHuntingRun:
 
         return float(min(max(flange_height(self.wheel), 1e-3), 0.05))
 
-    def __call__(self, speed: float, seed: int | None = None) -> HuntingRun:
+    def __call__(self, speed: float, seed: int | str | None = None) -> HuntingRun:
         """Run at ``speed`` (m/s) on the irregularity ``seed`` (default ``self.seed``)."""
         from treadopt.assess.instability import flange_angle
         from treadopt.vehicle.simulate import automatic_step
 
-        seed = int(self.seed if seed is None else seed)
+        seed = self.seed if seed is None else seed
         line = Line((Straight(self.excited_length + self.ideal_length),), name="hunting")
-        irr = synthesize(self.spectrum, self.excited_length, seed)
+        if seed == "kink":
+            irr = lateral_kink(self.excited_length, min(20.0, 0.5 * self.excited_length),
+                               self.kink_amplitude,
+                               min(self.kink_wavelength, 0.4 * self.excited_length))
+        else:
+            irr = synthesize(self.spectrum, self.excited_length, int(seed))
         if self.perturbation:
             k = 1.0 + float(self.perturbation)
             irr = replace(irr, vertical_left=irr.vertical_left * k,
@@ -674,6 +691,12 @@ class VehicleHuntingRun:
         n = res.time.size
         y = res.channels["wheelset_lateral_displacement"] if n else np.zeros((0, 4))
         channels = {k: v for k, v in res.channels.items() if k in HUNTING_CHANNELS}
+        if "carbody_yaw" in channels and "carbody_lateral_displacement" in channels:
+            # lateral displacement of the car body over the two bogie centres
+            arm = 0.5 * wagon.bogie_centre_distance * np.array([1.0, -1.0])
+            channels["carbody_end_lateral_displacement"] = (
+                channels["carbody_lateral_displacement"][:, None]
+                + arm * channels["carbody_yaw"][:, None])
         start = (self.excited_length + self.analysis_delay) / float(speed)
         status = "too_short" if res.status == "ok" and n < 4 else res.status
         return HuntingRun(res.time, y, status, start, channels, res.distance,

@@ -97,7 +97,7 @@ class SeedRun:
     """
 
     speed: float
-    seed: int
+    seed: int | str
     hunting_class: str
     unstable: bool
     verdict: str
@@ -204,7 +204,7 @@ class SeedCriticalSpeed:
 
     Attributes
     ----------
-    seeds : tuple of int
+    seeds : tuple of int (or str: "kink")
     levels : tuple of SpeedLevel, by speed.
     tolerance : float, bracket width of the refined boundaries, m/s.
     statistic : "conservative" (``critical_speed`` = ``v_any``, the default)
@@ -214,7 +214,7 @@ class SeedCriticalSpeed:
         (a stability check, :func:`seed_critical_speed` ``stop_at_unstable``).
     """
 
-    seeds: tuple[int, ...]
+    seeds: tuple[int | str, ...]
     levels: tuple[SpeedLevel, ...]
     tolerance: float
     statistic: str = "conservative"
@@ -345,7 +345,7 @@ class _Job:
     def __call__(self, job: tuple[float, int]) -> SeedRun:
         speed, seed = job
         o = self.classifier.classify_run(self.model(speed, seed))
-        return SeedRun(float(speed), int(seed), o.hunting_class, bool(o.unstable), o.verdict,
+        return SeedRun(float(speed), seed, o.hunting_class, bool(o.unstable), o.verdict,
                        float(o.amplitude), float(o.frequency), tuple(o.criteria),
                        tuple(getattr(o, "events", ())), getattr(o, "status", "ok"))
 
@@ -371,7 +371,9 @@ def seed_critical_speed(
     ----------
     model : callable ``model(speed, seed) -> HuntingRun`` (picklable when
         ``max_workers > 1``), e.g. :class:`~treadopt.assess.hunting.VehicleHuntingRun`.
-    seeds : irregularity seeds (the same at every speed).
+    seeds : irregularity seeds (the same at every speed); a model may accept
+        names too (:class:`~treadopt.assess.hunting.VehicleHuntingRun`:
+        "kink", a large lateral offset instead of an irregularity sample).
     speed_min, speed_max : float, range, m/s; the grid runs from
         ``speed_min`` in steps of ``grid_step`` and always includes
         ``speed_max``.
@@ -397,9 +399,9 @@ def seed_critical_speed(
     """
     from treadopt.assess.instability import HuntingClassifier
 
-    seeds = tuple(int(s) for s in seeds)
+    seeds = tuple(s if isinstance(s, str) else int(s) for s in seeds)
     if not seeds or len(set(seeds)) != len(seeds):
-        raise InputError("seeds", seeds, "distinct integers, at least one")
+        raise InputError("seeds", seeds, "distinct seeds (integers or names), at least one")
     if not (0 < speed_min <= speed_max and math.isfinite(speed_max)):
         raise InputError("speed_min, speed_max", (speed_min, speed_max), "0 < min <= max, m/s")
     if not grid_step > 0 or not tolerance > 0:
