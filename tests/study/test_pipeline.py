@@ -52,6 +52,20 @@ def test_defaults_are_the_papers_study():
     assert cfg.critical_speeds  # paper §5.3 compares LM, Des1, Des2 critical speeds
 
 
+def test_stability_and_seed_defaults():
+    cfg = StudyConfig()
+    # EN 14363: running stability at 1.1 x the admissible speed; the seed ensembles of
+    # docs/critical-speed.md and docs/objective-seeds.md (N re-measured by the benchmarks)
+    assert cfg.stability_margin == 1.1 and cfg.band_rule == "auto"
+    assert cfg.objective_seeds == 2 and cfg.lift_limit_mm is None
+    s = cfg.conicity_study
+    assert s.method == "seeds" and s.seeds == 10 and s.kink and s.statistic == "conservative"
+    runner = paper_scenarios(cfg)
+    assert runner.seeds == (1, 2) and dict(runner.options)["lift_limit"] == "flange_height"
+    one = paper_scenarios(replace(cfg, objective_seeds=1, irregularity_seed=5))
+    assert one.seeds == (5,)
+
+
 def test_quick_preset_is_reduced_but_complete():
     q = StudyConfig.quick()
     assert q.mpga.n_populations * q.mpga.population_size == 12  # 2 x 6 (task brief)
@@ -105,6 +119,12 @@ def test_shipped_example_config_loads():
         ({"case1_bounds_mm": ((85, 400, -25.9), (80, 700, -25.1))}, "case1_bounds_mm"),
         ({"conicity_study": {"speed_min_kmh": 200.0, "speed_max_kmh": 100.0}},
          "conicity_study.speed_max_kmh"),
+        ({"objective_seeds": 0}, "objective_seeds"),
+        ({"band_rule": "widest"}, "band_rule"),
+        ({"stability_margin": -1.0}, "stability_margin"),
+        ({"conicity_study": {"seeds": 0}}, "conicity_study.seeds"),
+        ({"conicity_study": {"statistic": "mean"}}, "conicity_study.statistic"),
+        ({"conicity_study": {"method": "guess"}}, "conicity_study.method"),
     ],
 )
 def test_bad_settings_raise_named_input_errors(changes, name):
@@ -201,13 +221,28 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
         assert c["n_evaluations"] == 12 + 2 * 5 * c["generations"]
         assert 1 <= c["generations"] <= 3 and len(c["design_mm"]) == 3
         des = f"Des{case[-1]}"
+        sel = summary["design_selection"][case]
+        band = summary["conicity_study"]["g3_bands"][case]
+        assert band["rule"] in ("paper", "admissible", "stability-check", "no-tread")
+        assert sel["required_speed_kmh"] == pytest.approx(1.1 * 90.0)  # EN 14363 margin
         if des in names:
             entry = summary["profiles"][names.index(des)]
-            assert entry["case"] == case and entry["design_mm"] == c["design_mm"]
+            chosen = sel["candidates"][sel["chosen_rank"] - 1]
+            assert chosen["verdict"] == "chosen"
+            assert entry["case"] == case and entry["design_mm"] == chosen["design_mm"]
             assert set(entry["points_mm"]) >= {"A", "B", "C", "D", "E", "Z1", "Z2"}
-        else:  # only a design without any tangent-arc profile is not evaluated
-            assert not c["feasible"] and c["status"].startswith("infeasible:g")
-            assert c["status"] != "infeasible:g3"
+            # presented: better than LM on f (same seeds) and stable to 99 km/h
+            assert chosen["f"] < sel["lm_f"]
+            assert all(c_["verdict"] != "chosen" for c_ in sel["candidates"][:-1])
+            if sel["chosen_rank"] > 1:
+                assert any(w.startswith(f"{case}: the GA optimum failed the check")
+                           for w in summary["warnings"])
+        elif c["feasible"]:  # a feasible optimum that failed the check is never presented
+            assert sel["chosen_rank"] is None
+            assert any(w.startswith(f"{case}:") and "is not presented" in w
+                       for w in summary["warnings"])
+        else:  # no feasible design: a design without any tangent-arc profile is not evaluated
+            assert c["status"].startswith("infeasible:g") or c["status"].startswith("failed")
         # an infeasible optimum is reported, never passed off as a result
         assert c["feasible"] == (c["status"] == "ok")
         assert c["feasible"] or any(w.startswith(f"{case}: no feasible design")
@@ -227,23 +262,35 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
                  + 0.2 * obj["f4"] / 0.65 + 0.2 * obj["f5"] / 35e3)
             assert obj["f"] == pytest.approx(f, rel=1e-12)
         assert 0.0 < entry["conicity_3mm"] < 1.0
-        assert 60.0 <= entry["critical_speed_kmh"] <= 220.0  # quick search range
+        assert 70.0 <= entry["critical_speed_kmh"] <= 210.0  # quick search range
+        stats = entry["critical_speed_statistics"]  # seed ensemble: 2 seeds + the kink run
+        assert stats["seeds"] == [1, 2, "kink"] and stats["statistic"] == "conservative"
+        assert stats["conservative_kmh"] == entry["critical_speed_kmh"]
+        assert stats["conservative_kmh"] <= stats["median_kmh"]
+        if obj["status"] == "ok":  # the GA objective: mean over the 2 objective seeds
+            assert obj["seeds"] == [1, 2] and len(obj["f_seeds"]) == 2
+            assert obj["f"] == pytest.approx(np.mean(obj["f_seeds"]), rel=1e-12)
+            assert obj["f_std"] == pytest.approx(np.std(obj["f_seeds"], ddof=1), rel=1e-12)
+    assert summary["objective_seeds"] == [1, 2]
+    assert summary["hunting"]["seeds"] == [1, 2, "kink"]
     stages = {p.stage for p in seen}
     assert {"conicity study", "optimise case1", "optimise case2", "evaluate", "report",
             "done"} <= stages
 
 
 def test_design_objective_matches_its_evaluation(quick_run):
-    # the GA's value of the case-1 optimum is re-computed in the evaluation stage
+    # the GA's value of the chosen case-1 design is re-computed in the evaluation stage
     out, result, _ = quick_run
-    c = result.cases[1]
-    if not c.feasible:
-        pytest.skip("no feasible case-1 design in the quick run")
+    sel = result.summary["design_selection"]["case1"]
+    if "Des1" not in result.profiles:
+        pytest.skip("no presented case-1 design in the quick run")
+    chosen = sel["candidates"][sel["chosen_rank"] - 1]
     des = result.profiles["Des1"]
-    assert des.objective["f"] == c.f  # same scenarios, seed and processing
-    assert des.conicity_3mm == pytest.approx(c.values["conicity"], abs=1e-9)
-    lo, hi = result.summary["conicity_study"]["g3_band"]
-    assert lo < c.values["conicity"] < hi  # constraint g3 (paper Eq. 25)
+    assert des.objective["f"] == pytest.approx(chosen["f"], rel=1e-12)  # same seeds
+    if sel["chosen_rank"] == 1:
+        assert des.objective["f"] == result.cases[1].f
+    lo, hi = result.summary["conicity_study"]["g3_bands"]["case1"]["limits"]
+    assert lo < des.conicity_3mm < hi  # constraint g3 (paper Eq. 25, or the band rule)
 
 
 def test_interrupted_run_resumes_to_the_same_result(quick_run, tmp_path):

@@ -223,6 +223,10 @@ class ProfileDesignConfig:
         Distance range [m] of the curve run assessed; None = whole run.
     lower, upper : tuple of float or None
         Design bounds [m]; None = the paper's Table 4 / 5.
+    limits : tuple of float or None
+        Explicit (lambda_min, lambda_max) of g3 instead of ``best -/+ band``
+        (a band rule of the caller, e.g. the stability-admissible band of
+        :mod:`treadopt.study.band`).
     guide_infeasible : bool
         If True, g3-infeasible individuals carry their conicity distance
         outside the band as violation and other inferior ones 1.0, so the
@@ -247,6 +251,7 @@ class ProfileDesignConfig:
     lower: tuple[float, ...] | None = None
     upper: tuple[float, ...] | None = None
     guide_infeasible: bool = False
+    limits: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if self.case not in CASE_VARIABLES:
@@ -267,6 +272,11 @@ class ProfileDesignConfig:
             raise InputError("amplitude", self.amplitude, "0 < amplitude <= 0.010 m")
         if len(self.scenarios) != 2:
             raise InputError("scenarios", self.scenarios, "(straight, curve) names")
+        if self.limits is not None:
+            lo, hi = (float(v) for v in self.limits)
+            if not (np.isfinite(lo) and np.isfinite(hi) and 0.0 <= lo < hi < 1.0):
+                raise InputError("limits", self.limits, "(lambda_min, lambda_max), 0 <= min < max < 1")
+            object.__setattr__(self, "limits", (lo, hi))
         lower = CASE_BOUNDS[self.case][0] if self.lower is None else self.lower
         upper = CASE_BOUNDS[self.case][1] if self.upper is None else self.upper
         object.__setattr__(self, "lower", tuple(float(v) for v in lower))
@@ -274,7 +284,9 @@ class ProfileDesignConfig:
 
     @property
     def conicity_limits(self) -> tuple[float, float]:
-        """(lambda_min, lambda_max) of constraint g3."""
+        """(lambda_min, lambda_max) of constraint g3 (``limits`` if given)."""
+        if self.limits is not None:
+            return self.limits
         return self.best_conicity - self.conicity_band, self.best_conicity + self.conicity_band
 
     @classmethod

@@ -92,7 +92,31 @@ class ConicitySettings:
         "an 800 m long line with excitation").
     ideal_length : float, default 400
         Length of the ideal straight track on which the oscillation is
-        judged [m] (enough for the detector's 6 cycles at 2-3 Hz hunting).
+        judged [m] (the classifier judges its last 200 m; enough for the
+        detector's 6 cycles at 2-3 Hz hunting).
+    method : str, default "seeds"
+        "seeds": the seed-ensemble critical speed
+        (:func:`treadopt.assess.hunting_seeds.seed_critical_speed`, runs
+        classified by :class:`treadopt.assess.instability.HuntingClassifier`);
+        "paper": one irregularity sample and the speed search ``search``
+        (the paper's §3 procedure, kept for comparison).
+    seeds : int, default 10
+        Irregularity seeds N of the ensemble (``irregularity_seed`` ...
+        ``irregularity_seed + N - 1``; docs/critical-speed.md: the Wilson
+        interval of a share at N = 10 is about +-0.25; re-measure with
+        ``benchmarks/bench_critical_speed_seeds.py``).
+    grid_step_kmh : float, default 10
+        Speed grid of the ensemble scan [km/h] (the boundaries are then
+        bisected to ``speed_tolerance_kmh``).
+    statistic : str, default "conservative"
+        The critical speed reported and used: "conservative" (lowest speed
+        with any unstable seed, failures included) or "median" (where the
+        unstable share crosses 0.5).
+    kink : bool, default True
+        Add a run excited by a single 15 mm lateral kink (the large initial
+        offset of the recommended protocol, which reaches a co-existing
+        flange-contact limit cycle that small excitations miss) to the
+        ensemble of every speed.
     """
 
     run: bool = True
@@ -107,13 +131,26 @@ class ConicitySettings:
     ideal_length: float = 400.0
     search: str = "descending"
     search_step_kmh: float = 10.0
+    method: str = "seeds"
+    seeds: int = 10
+    grid_step_kmh: float = 10.0
+    statistic: str = "conservative"
+    kink: bool = True
 
     def __post_init__(self) -> None:
+        if self.method not in ("seeds", "paper"):
+            raise InputError("conicity_study.method", self.method, "seeds | paper")
+        check_number("conicity_study.seeds", self.seeds, 1, 1000, integer=True)
+        object.__setattr__(self, "seeds", int(self.seeds))
+        check_number("conicity_study.grid_step_kmh", self.grid_step_kmh, 0.5, 100.0)
+        if self.statistic not in ("conservative", "median"):
+            raise InputError("conicity_study.statistic", self.statistic, "conservative | median")
         if self.search not in ("descending", "bisection"):
             raise InputError("conicity_study.search", self.search, "descending | bisection")
         check_number("conicity_study.search_step_kmh", self.search_step_kmh, 0.1, 100.0)
-        if not isinstance(self.run, bool):
-            raise InputError("conicity_study.run", self.run, "true or false")
+        for name in ("run", "kink"):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"conicity_study.{name}", getattr(self, name), "true or false")
         check_number("conicity_study.n_treads", self.n_treads, 3, 100, integer=True)
         object.__setattr__(self, "n_treads", int(self.n_treads))
         check_number("conicity_study.conicity_min", self.conicity_min, 0.01, 0.5)
@@ -205,6 +242,30 @@ class StudyConfig:
         ``((lower...), (upper...))`` design bounds [mm]; None = paper Tables 4, 5.
     critical_speeds : bool, default True
         Compute the critical hunting speed of LM, Des1 and Des2 (paper §5.3).
+    objective_seeds : int, default 2
+        Irregularity seeds N of the GA objective: f is the mean over the
+        seeds ``irregularity_seed`` ... ``irregularity_seed + N - 1``, the
+        same for every design (common random numbers).  2 makes the
+        standard error of f at most a quarter of the LM - best-design
+        difference on the current wagon model (docs/objective-seeds.md;
+        ``benchmarks/bench_objective_seeds.py`` re-measures it).
+    lift_limit_mm : float or None, default None
+        Wheel lift that stops a scenario run [mm]; None: the wheel's flange
+        height (a lift above 5 mm, the vehicle model's default stop, is a
+        safety event, not a derailment).
+    stability_margin : float, default 1.1
+        Des1 / Des2 must be stable up to ``stability_margin x speed_kmh`` on
+        the critical-speed method's conservative figure (EN 14363 tests
+        running stability at 1.1 times the admissible speed); 0 switches the
+        check off.
+    max_candidates : int, default 20
+        How far down the GA's ranking the check goes before a case is
+        reported without a usable design.
+    band_rule : str, default "auto"
+        g3 band: "paper" (best conicity +- ``conicity_band`` always) or
+        "auto" (the paper's band when the study's optimum is interior and a
+        tread of the case can reach it; otherwise the stability-admissible
+        band, docs/objective-seeds.md "g3 band").
     conicity_study : ConicitySettings
     mpga : MPGAConfig, default paper Table 3
     nsga2 : NSGA2Settings
@@ -226,6 +287,11 @@ class StudyConfig:
     case1_bounds_mm: tuple | None = None
     case2_bounds_mm: tuple | None = None
     critical_speeds: bool = True
+    objective_seeds: int = 2
+    lift_limit_mm: float | None = None
+    stability_margin: float = 1.1
+    max_candidates: int = 20
+    band_rule: str = "auto"
     conicity_study: ConicitySettings = field(default_factory=ConicitySettings)
     mpga: MPGAConfig = field(default_factory=MPGAConfig)
     nsga2: NSGA2Settings = field(default_factory=NSGA2Settings)
@@ -257,6 +323,15 @@ class StudyConfig:
         if self.method not in _METHODS:
             raise InputError("method", self.method, " | ".join(_METHODS))
         check_number("conicity_band", self.conicity_band, 1e-4, 0.1)
+        check_number("objective_seeds", self.objective_seeds, 1, 1000, integer=True)
+        object.__setattr__(self, "objective_seeds", int(self.objective_seeds))
+        if self.lift_limit_mm is not None:
+            check_number("lift_limit_mm", self.lift_limit_mm, 0.1, 50.0)
+        check_number("stability_margin", self.stability_margin, 0.0, 3.0)
+        check_number("max_candidates", self.max_candidates, 1, 10000, integer=True)
+        object.__setattr__(self, "max_candidates", int(self.max_candidates))
+        if self.band_rule not in ("auto", "paper"):
+            raise InputError("band_rule", self.band_rule, "auto | paper")
         for name in ("guide_infeasible", "critical_speeds"):
             if not isinstance(getattr(self, name), bool):
                 raise InputError(name, getattr(self, name), "true or false")
@@ -288,16 +363,19 @@ class StudyConfig:
         2 populations x 6 individuals, MG 2, at most 3 generations
         (NSGA-II: 8 x 3); tracks at 0.25 of the paper's lengths (150 m
         straight: 6 s at 90 km/h, enough for the ride index); 5 treads,
-        20 km/h descending steps, 10 km/h speed tolerance and 200 m + 200 m
-        hunting track; a g3 band
-        of +-0.03 so that the tiny populations meet feasible treads.
+        2 hunting seeds and the kink run on a 20 km/h grid (70-210 km/h)
+        bisected to 10 km/h, 150 m + 230 m hunting track; the objective over 2 seeds; a g3 band of
+        +-0.03 so that the tiny populations meet feasible treads; the
+        stability check goes at most 5 candidates down the ranking.
         """
         base = cls(
             length_scale=0.25,
             conicity_band=0.03,
+            max_candidates=5,
             conicity_study=ConicitySettings(
-                n_treads=5, speed_min_kmh=60.0, speed_max_kmh=220.0, speed_tolerance_kmh=10.0,
-                search_step_kmh=20.0, excited_length=200.0, ideal_length=200.0),
+                n_treads=5, speed_min_kmh=70.0, speed_max_kmh=210.0, speed_tolerance_kmh=10.0,
+                search_step_kmh=20.0, excited_length=150.0, ideal_length=230.0, seeds=2,
+                grid_step_kmh=20.0),
             mpga=MPGAConfig(n_populations=2, population_size=6, mg=2, max_generations=3),
             nsga2=NSGA2Settings(pop_size=8, n_gen=3),
         )

@@ -139,11 +139,15 @@ def _run_mpga(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga_
     if res.stop_reason == "interrupted":
         raise KeyboardInterrupt(f"{stage} interrupted after generation {res.generations}")
     values = dict(zip(res.value_names, map(float, res.best_values), strict=True))
+    ranking = tuple((np.asarray(x, dtype=float), float(f),
+                     dict(zip(res.value_names, map(float, v), strict=True)))
+                    for x, f, v in zip(res.ranking_x, res.ranking_f, res.ranking_values,
+                                       strict=True))
     return CaseOutcome(case, problem.names, np.asarray(res.best_x, dtype=float),
                        float(res.best_f) if res.feasible else float("inf"), res.feasible,
                        str(res.best_status), values, int(res.best_generation),
                        int(res.generations), int(res.n_evaluations), int(res.cache_hits),
-                       res.stop_reason, "mpga")
+                       res.stop_reason, "mpga", ranking)
 
 
 def _nsga2_log(path: Path, rows: list[list]) -> None:
@@ -197,9 +201,14 @@ def _run_nsga2(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga
     best = np.asarray([r[1] for r in rows]) if rows else np.array([np.inf])
     finite = np.isfinite(best)
     best_gen = int(rows[int(np.argmax(best == best[finite].min()))][0]) if finite.any() else 0
+    front = sorted((res.choose(index=i) for i in range(len(res))), key=lambda p: p.weighted)
+    ranking = tuple((np.asarray(p.x, dtype=float), float(p.weighted),
+                     dict(zip(res.value_names, map(float, p.values), strict=True)))
+                    for p in front if p.feasible)
     return CaseOutcome(case, problem.names, np.asarray(point.x, dtype=float),
                        float(point.weighted) if point.feasible else float("inf"),
                        bool(point.feasible), status, values, best_gen, int(res.generations),
-                       int(res.n_evaluations), int(res.cache_hits), res.stop_reason, "nsga2")
+                       int(res.n_evaluations), int(res.cache_hits), res.stop_reason, "nsga2",
+                       ranking)
 
 

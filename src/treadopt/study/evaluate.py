@@ -10,12 +10,12 @@ import numpy as np
 from treadopt.assess.conicity_study import (
     NOMINAL_AMPLITUDE,
 )
-from treadopt.assess.objective import paper_objective
 from treadopt.contact.table import build_contact_table
 from treadopt.errors import InfeasibleProfileError
 from treadopt.optimize.problem import (
     ProfileDesignConfig,
     design_profile,
+    seed_objectives,
 )
 from treadopt.profiles.core import Profile
 from treadopt.profiles.io import write_csv, write_simpack
@@ -80,21 +80,59 @@ def evaluate_profile(name: str, wheel: Profile, design: ProfileDesignConfig, out
     table.save(out / "tables" / f"{name}.npz")
     conicity = float(np.atleast_1d(table.equivalent_conicity([NOMINAL_AMPLITUDE]))[0])
     band = float(table.band_width(NOMINAL_AMPLITUDE)[1])
-    runs = dict(zip(("straight", "curve"),
-                    design.runner(design.scenarios, wheel, rail, design.geometry), strict=True))
-    for tag, result in runs.items():
-        result.save_npz(out / "sim" / f"{name}_{tag}.npz")
-    value = paper_objective(runs["straight"], runs["curve"], design.weights,
-                            design.normalisers, design.processing, design.curve_section)
-    objective = {"f": finite_or_none(value.f),
-                 **{f"f{i + 1}": finite_or_none(t) for i, t in enumerate(value.terms)},
-                 "status": value.status}
-    speed = bound = None
+    objective = seed_objective(wheel, design, out, name)
+    speed = bound = summary = None
     if critical is not None:
         hunting = critical(wheel)
         speed, bound = float(hunting.critical_speed), hunting.bound
         hunting.save_json(out / "sim" / f"{name}_hunting.json")
-    return ProfileOutcome(name, case, objective, conicity, band, speed, bound)
+        summary = critical_summary(hunting)
+    return ProfileOutcome(name, case, objective, conicity, band, speed, bound, summary)
+
+
+def seed_objective(wheel: Profile, design: ProfileDesignConfig, out: Path | None = None,
+                   name: str = "") -> dict:
+    """The objective of ``wheel`` as the GA evaluates it (over the runner's seeds).
+
+    ``f``, ``f1`` ... ``f5`` are the seed means, ``f_std`` the standard
+    deviation of f between the seeds, ``f_seeds`` the per-seed values and
+    ``seeds`` the irregularity seeds; the runs of the first seed are written
+    to ``sim/<name>_straight.npz`` / ``_curve.npz`` under ``out``.
+    """
+    tags = dict(zip(design.scenarios, ("straight", "curve"), strict=True))
+
+    def keep(k: int, scenario: str, result) -> None:
+        if out is not None and k == 0:
+            result.save_npz(out / "sim" / f"{name}_{tags[scenario]}.npz")
+
+    values, status = seed_objectives(wheel, design, keep)
+    seeds = list(getattr(design.runner, "seeds", ()))
+    if status != "ok":
+        return {"f": None, **{f"f{i + 1}": None for i in range(5)}, "status": status,
+                "f_std": None, "f_seeds": [], "seeds": seeds}
+    f = np.array([v.f for v in values])
+    terms = np.mean([v.terms for v in values], axis=0)
+    return {"f": finite_or_none(f.mean()),
+            **{f"f{i + 1}": finite_or_none(t) for i, t in enumerate(terms)},
+            "status": "ok", "f_std": float(f.std(ddof=1)) if f.size > 1 else 0.0,
+            "f_seeds": [float(v) for v in f], "seeds": seeds}
+
+
+def critical_summary(hunting) -> dict | None:
+    """Seed-ensemble figures of a critical-speed result for the summary [km/h]."""
+    if not hasattr(hunting, "v_any"):
+        return None
+
+    def kmh(v):
+        return None if v is None else float(v) * 3.6
+
+    return {"statistic": hunting.statistic, "conservative_kmh": kmh(hunting.v_any),
+            "conservative_bound": hunting.v_any_bound, "median_kmh": kmh(hunting.v50),
+            "median_bound": hunting.v50_bound, "conservative_ideal_kmh": kmh(hunting.v_any_ideal),
+            "excited_failure_kmh": kmh(hunting.v_fail),
+            "windows_kmh": [[a * 3.6, b * 3.6] for a, b in hunting.windows],
+            "seeds": [s if isinstance(s, str) else int(s) for s in hunting.seeds],
+            "n_runs": hunting.n_runs}
 
 
 def _evaluate_all(jobs: list[tuple], workers: int, report: ProgressFn) -> list[ProfileOutcome]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import os
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -15,13 +16,15 @@ from treadopt.assess.conicity_study import (
 from treadopt.errors import InputError
 from treadopt.optimize.backends import Backend, SerialBackend
 from treadopt.optimize.problem import (
+    ProfileDesignConfig,
     ProfileDesignProblem,
 )
 from treadopt.profiles.io import write_csv
+from treadopt.study.band import CaseBand, case_band
 from treadopt.study.config import StudyConfig, load_wagon, resolve_profile
 from treadopt.study.conicity import _conicity_stage
 from treadopt.study.design import _check_resume, _design_config, _ga_key, _run_mpga, _run_nsga2
-from treadopt.study.evaluate import _design_wheel, _evaluate_all
+from treadopt.study.evaluate import _design_wheel, _evaluate_all, seed_objective
 from treadopt.study.results import (
     CaseOutcome,
     ProfileOutcome,
@@ -39,6 +42,7 @@ from treadopt.study.scenarios import (
     curving_section,
     paper_scenarios,
 )
+from treadopt.study.selection import Selection, select_design
 
 SUMMARY_FORMAT = "treadopt.run/1"
 logger = logging.getLogger("treadopt.study")
@@ -57,6 +61,7 @@ def _profile_entry(p: ProfileOutcome, case: CaseOutcome | None, points: dict) ->
         "band_width_mm": finite_or_none(p.band_width * 1e3),
         "critical_speed_kmh": None if p.critical_speed is None else p.critical_speed * 3.6,
         "critical_speed_bound": p.critical_bound,
+        "critical_speed_statistics": p.critical,
         "best_generation": None,
         "generations": None,
     }
@@ -69,21 +74,58 @@ def _profile_entry(p: ProfileOutcome, case: CaseOutcome | None, points: dict) ->
 
 
 def _warnings(config: StudyConfig, study: ConicityStudyResult | None,
-              outcomes: dict[int, CaseOutcome]) -> list[str]:
+              outcomes: dict[int, CaseOutcome], bands: dict[int, CaseBand] | None = None,
+              selections: dict[int, Selection] | None = None) -> list[str]:
     """Results a user must not take at face value."""
     out = []
     if study is not None and not study.has_interior_maximum:
+        rule = ("the band rule of docs/objective-seeds.md applies (band_rule = auto)"
+                if config.band_rule == "auto" else
+                "Z1, Z2 and the g3 band follow that edge value (band_rule = paper)")
         out.append(
             f"conicity study: the critical speed peaks at the edge of the studied range "
             f"(best conicity {study.best_conicity:.3f} of {study.conicities.min():.3f}-"
             f"{study.conicities.max():.3f}; the paper finds an interior optimum at 0.107); "
-            "Z1, Z2 and the g3 band follow that edge value "
-            "(set conicity_study.run = false to use the paper's 0.107)")
+            f"{rule} (set conicity_study.run = false to use the paper's 0.107)")
+    for case, band in (bands or {}).items():
+        if band.rule != "paper":
+            out.append(f"{case_dir(case)}: g3 band rule '{band.rule}': {band.note}")
     for case, res in outcomes.items():
         if not res.feasible:
             out.append(
                 f"{case_dir(case)}: no feasible design in {res.n_evaluations} evaluations "
                 f"(best individual {res.status}); Des{case} is not an optimum")
+    for case, sel in (selections or {}).items():
+        if outcomes.get(case) is not None and outcomes[case].feasible and (
+                sel.chosen is None or sel.chosen.rank != 1):
+            out.append(f"{case_dir(case)}: {sel.note}")
+    return out
+
+
+def _select(config: StudyConfig, outcomes: dict[int, CaseOutcome],
+            designs: dict[int, ProfileDesignConfig], baseline, reference: ProfileDesignConfig,
+            hunting: VehicleCriticalSpeed, required: float, workers: int,
+            report: ProgressFn) -> dict[int, Selection]:
+    """Des1 / Des2: the best candidates better than LM and stable to ``required`` m/s."""
+    if not any(res.feasible for res in outcomes.values()):
+        lm_f = float("inf")
+    else:
+        report(StudyProgress("evaluate", "LM objective for the design selection"))
+        lm_f = seed_objective(baseline, reference)["f"]
+        lm_f = float("inf") if lm_f is None else float(lm_f)
+    check = None
+    if config.stability_margin > 0:
+        def check(wheel, speed):
+            return hunting.check(wheel, speed, max_workers=workers)
+
+    out = {}
+    for case, res in outcomes.items():
+        ranking = res.ranking if res.feasible else ()
+        if res.feasible and not ranking:  # an optimiser without a ranking: its optimum only
+            ranking = ((res.x, res.f, res.values),)
+        report(StudyProgress("evaluate", f"{case_dir(case)}: stability check of the candidates"))
+        out[case] = select_design(case, ranking, designs[case], lm_f, check, required,
+                                  config.max_candidates)
     return out
 
 
@@ -156,7 +198,13 @@ def run_study(
     timings["conicity_study_s"] = time.perf_counter() - t0
 
     runner = paper_scenarios(config)
-    designs = {case: _design_config(config, case, study, runner) for case in config.cases}
+    required = config.stability_margin * config.speed_kmh / 3.6
+    designs, bands = {}, {}
+    for case in config.cases:
+        report(StudyProgress(f"optimise {case_dir(case)}", "g3 band"))
+        designs[case], bands[case] = case_band(_design_config(config, case, study, runner),
+                                               study, required, config.conicity_band,
+                                               config.band_rule)
     reference = next(iter(designs.values()))
     outcomes: dict[int, CaseOutcome] = {}
     for case, design in designs.items():
@@ -171,15 +219,24 @@ def run_study(
         timings[f"{case_dir(case)}_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    critical = (VehicleCriticalSpeed.from_settings(config.conicity_study, wagon, config.rail,
-                                                   SPECTRUM, config.irregularity_seed,
-                                                   config.creep_law)
-                if config.critical_speeds else None)
+    hunting = VehicleCriticalSpeed.from_settings(config.conicity_study, wagon, config.rail,
+                                                 SPECTRUM, config.irregularity_seed,
+                                                 config.creep_law)
+    critical = hunting if config.critical_speeds else None
+    selections = _select(config, outcomes, designs, baseline, reference, hunting, required,
+                         workers, report)
+    timings["selection_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
     jobs = [("LM" if config.wheel == "LM" else Path(config.wheel).stem, baseline, reference,
              os.fspath(out), critical, None)]
     points: dict[str, dict] = {jobs[0][0]: {}}
     cases_of: dict[str, CaseOutcome | None] = {jobs[0][0]: None}
     for case, res in outcomes.items():
+        sel = selections[case]
+        if res.feasible and sel.chosen is None:  # failed the usability check: not presented
+            continue
+        if sel.chosen is not None:
+            res = replace(res, x=sel.chosen.x, f=sel.chosen.f, values=sel.chosen.values)
         wheel, pts = _design_wheel(case, res.x, designs[case])
         if wheel is None:  # no profile at all (g1/g2): nothing to simulate
             continue
@@ -196,7 +253,7 @@ def run_study(
     else:
         best_conicity, z1, z2 = reference.best_conicity, reference.z1, reference.z2
     lo = best_conicity - config.conicity_band
-    warnings = _warnings(config, study, outcomes)
+    warnings = _warnings(config, study, outcomes, bands, selections)
     for text in warnings:
         logger.warning(text)
     summary = {
@@ -216,7 +273,19 @@ def run_study(
             "z1_mm": [v * 1e3 for v in z1],
             "z2_mm": [v * 1e3 for v in z2],
             "g3_band": [lo, best_conicity + config.conicity_band],
+            "g3_bands": {case_dir(c): b.to_json() for c, b in bands.items()},
+            "statistic": study.statistic if study is not None else None,
         },
+        "objective_seeds": list(runner.seeds),
+        "hunting": {"method": config.conicity_study.method,
+                    "seeds": [v if isinstance(v, str) else int(v) for v in hunting.ensemble],
+                    "statistic": config.conicity_study.statistic,
+                    "grid_step_kmh": config.conicity_study.grid_step_kmh,
+                    "tolerance_kmh": config.conicity_study.speed_tolerance_kmh,
+                    "excited_length_m": config.conicity_study.excited_length,
+                    "ideal_length_m": config.conicity_study.ideal_length,
+                    "required_speed_kmh": required * 3.6},
+        "design_selection": {case_dir(c): s.to_json() for c, s in selections.items()},
         "cases": {case_dir(c): o.to_json() for c, o in outcomes.items()},
         "profiles": [_profile_entry(p, cases_of[p.name], points[p.name]) for p in evaluated],
         "warnings": warnings,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -82,6 +82,9 @@ class CaseOutcome:
         Requested evaluations and how many came from the cache.
     stop_reason : str
     method : str
+    ranking : tuple of (x, f, values)
+        Best distinct feasible designs of the run, best first (for the
+        Des selection; not written to JSON).
     """
 
     case: int
@@ -97,6 +100,7 @@ class CaseOutcome:
     cache_hits: int
     stop_reason: str
     method: str
+    ranking: tuple = field(default=(), compare=False, repr=False)
 
     def to_json(self) -> dict:
         """JSON form (design in mm)."""
@@ -135,6 +139,10 @@ class ProfileOutcome:
         [m/s] (None if not computed).
     critical_bound : str or None
         ``HuntingResult.bound``.
+    critical : dict or None
+        Seed-ensemble figures of the critical speed (statistic, conservative
+        and median speeds, failures, seeds) [km/h]; None for a single-sample
+        search or without hunting runs.
     """
 
     name: str
@@ -144,6 +152,7 @@ class ProfileOutcome:
     band_width: float
     critical_speed: float | None
     critical_bound: str | None
+    critical: dict | None = None
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from treadopt.assess.hunting import HuntingResult, critical_speed
+from treadopt.assess.hunting import HuntingResult, VehicleHuntingRun, critical_speed
+from treadopt.assess.hunting_seeds import SeedCriticalSpeed, seed_critical_speed
 from treadopt.errors import InputError
 from treadopt.optimize.problem import (
     VehicleScenarios,
@@ -86,8 +87,10 @@ def paper_scenarios(config: StudyConfig) -> VehicleScenarios:
     :class:`treadopt.optimize.problem.VehicleScenarios`: contact data built
     once per wheel, then :func:`treadopt.vehicle.scenarios.run_scenario`
     for ``"paper-straight"`` and ``"paper-curve"`` (US class-5 irregularity
-    from ``irregularity_seed``, common to every profile) at ``speed_kmh``
-    with tracks scaled by ``length_scale``.
+    from ``irregularity_seed``, common to every profile; with
+    ``objective_seeds`` N > 1 on the seeds ``irregularity_seed`` ... + N - 1)
+    at ``speed_kmh`` with tracks scaled by ``length_scale``; a run stops at
+    a wheel lift beyond the flange height (``lift_limit_mm``).
 
     References
     ----------
@@ -95,7 +98,12 @@ def paper_scenarios(config: StudyConfig) -> VehicleScenarios:
     """
     options = {"seed": config.irregularity_seed, "length_scale": config.length_scale,
                "speed": config.speed_kmh * _KMH, "output_rate": config.output_rate,
-               "creep_law": config.creep_law}
+               "creep_law": config.creep_law,
+               "lift_limit": ("flange_height" if config.lift_limit_mm is None
+                              else config.lift_limit_mm * 1e-3)}
+    if config.objective_seeds > 1:  # common random numbers: the same N seeds for every design
+        options["seeds"] = tuple(range(config.irregularity_seed,
+                                       config.irregularity_seed + config.objective_seeds))
     if config.wagon is not None:
         options["wagon"] = load_wagon(config.wagon)
     return VehicleScenarios(options=tuple(options.items()))
@@ -105,15 +113,21 @@ def paper_scenarios(config: StudyConfig) -> VehicleScenarios:
 class VehicleCriticalSpeed:
     """Nonlinear critical hunting speed of a wheel profile (picklable, ``fn(wheel)``).
 
-    The paper's method (§3) with the assess layer's
+    The perturbed-then-ideal track test (paper §3) with the assess layer's
     :class:`~treadopt.assess.hunting.VehicleHuntingRun`: ``excited_length``
-    of excited track, then ``ideal_length`` of ideal straight track; a speed
-    is unstable when the wheelset oscillation on the ideal part does not
-    decay (or the wagon derails); the speed is searched between
-    ``speed_min`` and ``speed_max`` to ``tolerance``, by default descending
-    from ``speed_max`` (the paper's procedure; serial: the speeds tried do
-    not depend on the number of workers; :func:`run_study` runs profiles in
-    parallel).
+    of excited track, then ``ideal_length`` of ideal straight track.
+
+    ``method="seeds"`` (default): the seed-ensemble critical speed of
+    :func:`~treadopt.assess.hunting_seeds.seed_critical_speed` over
+    ``seeds`` on a ``grid_step`` grid from ``speed_min`` to ``speed_max``,
+    boundaries bisected to ``tolerance``, runs classified by engineering
+    criteria (:class:`~treadopt.assess.instability.HuntingClassifier`);
+    returns a :class:`~treadopt.assess.hunting_seeds.SeedCriticalSpeed`
+    whose ``critical_speed`` is ``statistic``.  ``method="paper"``: one
+    sample (``seeds[0]``), the speed search ``search`` (descending from
+    ``speed_max``, the paper's procedure) judged by the envelope of the
+    wheelset motion; returns a :class:`~treadopt.assess.hunting.HuntingResult`.
+    Serial: :func:`run_study` runs profiles in parallel.
 
     Attributes
     ----------
@@ -122,13 +136,22 @@ class VehicleCriticalSpeed:
     spectrum : str
         Spectrum of the excitation (paper: US class 5).
     seed : int
+        First irregularity seed (``seeds`` default: ``(seed,)``).
     speed_min, speed_max, tolerance : float
         [m/s].
     excited_length, ideal_length : float
         [m].
     creep_law : str
     search, step : str, float
-        Speed search and its step [m/s] (:func:`find_critical_speed`).
+        Speed search and its step [m/s] of the "paper" method.
+    method : str
+        "seeds" or "paper".
+    seeds : tuple of int (or "kink") or None
+        The ensemble (None: ``(seed,)``).
+    grid_step : float
+        [m/s].
+    statistic : str
+        "conservative" or "median".
 
     References
     ----------
@@ -148,20 +171,51 @@ class VehicleCriticalSpeed:
     creep_law: str = "she"
     search: str = "descending"
     step: float = 10.0 * _KMH
+    method: str = "seeds"
+    seeds: tuple[int, ...] | None = None
+    grid_step: float = 10.0 * _KMH
+    statistic: str = "conservative"
 
     @classmethod
     def from_settings(cls, s: ConicitySettings, wagon: WagonParameters | None, rail: str,
                       spectrum: str, seed: int, creep_law: str) -> VehicleCriticalSpeed:
-        """Build from the study's :class:`ConicitySettings`."""
+        """Build from the study's :class:`ConicitySettings` (seeds ``seed`` ... ``seed + N - 1``
+        and, with ``kink``, the lateral-kink run)."""
         return cls(wagon, rail, spectrum, seed, s.speed_min_kmh * _KMH, s.speed_max_kmh * _KMH,
                    s.speed_tolerance_kmh * _KMH, s.excited_length, s.ideal_length, creep_law,
-                   s.search, s.search_step_kmh * _KMH)  # fmt: skip
+                   s.search, s.search_step_kmh * _KMH, s.method,
+                   tuple(range(seed, seed + s.seeds)) + (("kink",) if s.kink else ()),
+                   s.grid_step_kmh * _KMH, s.statistic)  # fmt: skip
 
-    def __call__(self, wheel: Profile) -> HuntingResult:
-        return critical_speed(
-            wheel, resolve_profile(self.rail, "rail"), self.wagon, self.speed_min, self.speed_max,
-            self.tolerance, self.excited_length, self.ideal_length, self.seed,
-            search=self.search, step=self.step, spectrum=self.spectrum, creep_law=self.creep_law,
-        )  # fmt: skip
+    @property
+    def ensemble(self) -> tuple[int | str, ...]:
+        """The irregularity seeds used."""
+        return (int(self.seed),) if self.seeds is None else tuple(self.seeds)
 
+    def model(self, wheel: Profile) -> VehicleHuntingRun:
+        """The hunting test of ``wheel`` (``model(speed, seed) -> HuntingRun``)."""
+        first = next((s for s in self.ensemble if not isinstance(s, str)), int(self.seed))
+        return VehicleHuntingRun(wheel, resolve_profile(self.rail, "rail"), self.wagon,
+                                 self.excited_length, self.ideal_length, self.spectrum,
+                                 first, creep_law=self.creep_law)
 
+    def __call__(self, wheel: Profile) -> HuntingResult | SeedCriticalSpeed:
+        if self.method == "paper":
+            return critical_speed(
+                wheel, resolve_profile(self.rail, "rail"), self.wagon, self.speed_min,
+                self.speed_max, self.tolerance, self.excited_length, self.ideal_length,
+                self.model(wheel).seed, search=self.search, step=self.step, spectrum=self.spectrum,
+                creep_law=self.creep_law,
+            )  # fmt: skip
+        return seed_critical_speed(self.model(wheel), self.ensemble, self.speed_min,
+                                   self.speed_max, self.grid_step, self.tolerance,
+                                   statistic=self.statistic)
+
+    def check(self, wheel: Profile, speed: float, max_workers: int = 1) -> SeedCriticalSpeed:
+        """Is every seed stable up to ``speed`` [m/s]?  The grid from ``speed``
+        down to ``speed_min``, stopping at the first speed with an unstable
+        seed (``v_any_bound == "above_range"``: stable up to ``speed``)."""
+        lo = min(self.speed_min, speed)
+        return seed_critical_speed(self.model(wheel), self.ensemble, lo, speed, self.grid_step,
+                                   self.tolerance, max_workers=max_workers,
+                                   statistic="conservative", stop_at_unstable=True)

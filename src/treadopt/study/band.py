@@ -1,0 +1,243 @@
+"""The g3 band of each design case, and what to do when the paper's band cannot work.
+
+The paper (§2.3, Eq. 25) keeps a design's equivalent conicity within a band
+around the best conicity of the optimal-conicity study, and takes the fixed
+contact points Z1, Z2 of the parametric tread from the best conical tread.
+The band is a proxy for the running-stability requirement: treads near the
+conicity of the highest critical speed hunt last.  Two situations defeat the
+proxy:
+
+* the study's highest critical speed lies at the **edge** of the studied
+  range (the optimum was not located; "near it" has no meaning beyond "as
+  stable as required"), or
+* no tread of a case **can reach** the band (its construction with the
+  fixed points yields other conicities, or no tread at all).
+
+:func:`case_band` then applies this rule (``band_rule = "auto"``):
+
+1. The admissible cones are those whose conservative critical speed is at
+   least ``stability_margin x speed`` (EN 14363 assesses running stability
+   at 1.1 times the admissible speed).
+2. Z1, Z2 come from the best cone; if the case cannot construct a single
+   tread with them (g1/g2 everywhere in a 512-point Sobol sample of its
+   box), from the admissible cone of the highest critical speed that lets
+   it (the most stable contact geometry the tread family can realise), and
+   failing that from the first other cone, by critical speed, that does.
+3. The band is
+
+   a. ``"paper"``: best +- ``conicity_band``, when the optimum is interior
+      and the case reaches that band (the paper's rule, unchanged);
+   b. ``"admissible"``: otherwise the conicities spanned by the run of
+      admissible cones around the chosen cone, intersected with the
+      conicities the case reaches (sampled): any conicity that is stable
+      enough is allowed, and the objective - whose curving terms favour a
+      higher conicity - chooses within it;
+   c. ``"stability-check"``: if that intersection is empty, or no cone is
+      admissible, no conicity band: g3 is replaced by the requirement it
+      stands for, checked directly - every Des1 / Des2 candidate must be
+      stable to ``stability_margin x speed`` (:mod:`treadopt.study.selection`).
+
+   With ``band_rule = "paper"`` rule (a) is applied always (the case may
+   then end without a feasible design).
+4. A case that cannot construct any tread with the points of any studied
+   cone has nothing to optimise; it is reported as such.
+
+References
+----------
+.. [1] Wheel Profile Optimization of Speed-up Freight Train Based on
+   Multi-population Genetic Algorithm, §2.1 (Z1, Z2), §2.3 (g1-g3), §3.
+.. [2] EN 14363:2016, running stability tested at 1.1 x the admissible speed.
+.. [3] I. M. Sobol', "On the distribution of points in a cube and the
+   approximate evaluation of integrals", USSR Comput. Math. Math. Phys. 7
+   (1967) 86-112 (the sample of the design box).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from treadopt.assess.conicity_study import ConicityStudyResult, contact_points_3mm
+from treadopt.errors import ContactError, InfeasibleProfileError
+from treadopt.optimize.problem import ProfileDesignConfig, design_conicity, design_profile
+from treadopt.profiles import library
+
+__all__ = ["RULES", "CaseBand", "reachable_conicities", "admissible_cones", "case_band"]
+
+RULES = ("paper", "admissible", "stability-check", "no-tread")
+#: Points of the Sobol sample of a case's design box.
+SAMPLE_POINTS = 512
+#: limits of "no conicity band" (g3 not applied).
+NO_BAND = (0.0, 0.999)
+
+
+@dataclass(frozen=True)
+class CaseBand:
+    """The g3 band of one case and how it was chosen.
+
+    Attributes
+    ----------
+    case : int
+    rule : str, one of :data:`RULES`.
+    limits : (lambda_min, lambda_max)
+    cone_conicity : float, conicity of the cone whose Z1, Z2 are used.
+    z1, z2 : (s, z), m.
+    reachable : (min, max) conicity of the constructible treads in the
+        sample, or None if none.
+    admissible : (min, max) conicity of the admissible run of cones, or None.
+    required_speed : float, m/s.
+    note : str, the reason in words (summary and report).
+    """
+
+    case: int
+    rule: str
+    limits: tuple[float, float]
+    cone_conicity: float
+    z1: tuple[float, float]
+    z2: tuple[float, float]
+    reachable: tuple[float, float] | None
+    admissible: tuple[float, float] | None
+    required_speed: float
+    note: str
+
+    def to_json(self) -> dict:
+        return {"case": f"case{self.case}", "rule": self.rule, "limits": list(self.limits),
+                "cone_conicity": self.cone_conicity,
+                "z1_mm": [v * 1e3 for v in self.z1], "z2_mm": [v * 1e3 for v in self.z2],
+                "reachable": None if self.reachable is None else list(self.reachable),
+                "admissible": None if self.admissible is None else list(self.admissible),
+                "required_speed_kmh": self.required_speed * 3.6, "note": self.note}
+
+
+def reachable_conicities(design: ProfileDesignConfig, n: int = SAMPLE_POINTS) -> np.ndarray:
+    """Conicities of the constructible treads of a scrambled Sobol sample of the box.
+
+    Deterministic (generator seed 0); designs violating g1/g2 or without a
+    contact solution are left out.
+    """
+    from scipy.stats import qmc
+
+    lo, hi = np.asarray(design.lower), np.asarray(design.upper)
+    u = qmc.Sobol(lo.size, scramble=True, seed=0).random(n)
+    out = []
+    for x in lo + u * (hi - lo):
+        try:
+            out.append(design_conicity(design_profile(x, design), design))
+        except (InfeasibleProfileError, ContactError):
+            continue
+    return np.asarray(out, dtype=float)
+
+
+def admissible_cones(study: ConicityStudyResult, required_speed: float) -> np.ndarray:
+    """Mask of the studied cones whose conservative critical speed >= ``required_speed``."""
+    speeds = study.conservative_speeds if study.conservative_speeds is not None \
+        else study.critical_speeds
+    return np.asarray(speeds, dtype=float) >= required_speed - 1e-9
+
+
+def _run_around(mask: np.ndarray, k: int) -> tuple[int, int]:
+    lo = hi = k
+    while lo > 0 and mask[lo - 1]:
+        lo -= 1
+    while hi < mask.size - 1 and mask[hi + 1]:
+        hi += 1
+    return lo, hi
+
+
+def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
+              required_speed: float, conicity_band: float, band_rule: str = "auto",
+              sample_points: int = SAMPLE_POINTS) -> tuple[ProfileDesignConfig, CaseBand]:
+    """The design configuration of a case with its g3 band (module docstring).
+
+    Parameters
+    ----------
+    design : ProfileDesignConfig
+        The case's configuration with the best cone's Z1, Z2 and best
+        conicity (paper rule).
+    study : ConicityStudyResult or None
+        The optimal-conicity study (None: the paper's best conicity was
+        taken without a study; no admissible set is known).
+    required_speed : float, m/s (stability margin x running speed).
+    conicity_band : float, half-width of the paper band.
+    band_rule : "auto" or "paper".
+    sample_points : int, Sobol points of the reachability sample.
+
+    Returns
+    -------
+    (ProfileDesignConfig with ``limits`` set, CaseBand)
+    """
+    best = design.best_conicity
+    paper = (best - conicity_band, best + conicity_band)
+
+    def band(rule, cfg, reach, adm, note, limits=None):
+        limits = paper if limits is None else limits
+        rng = None if reach is None or reach.size == 0 else (float(reach.min()),
+                                                              float(reach.max()))
+        out = replace(cfg, limits=None if rule == "paper" else tuple(limits))
+        return out, CaseBand(design.case, rule, tuple(float(v) for v in limits),
+                             float(cfg.best_conicity), cfg.z1, cfg.z2, rng, adm,
+                             float(required_speed), note)
+
+    if band_rule == "paper":
+        return band("paper", design, None, None, "the paper's band (band_rule = paper)")
+    interior = study is None or study.has_interior_maximum
+    reach = reachable_conicities(design, sample_points)
+    if interior and reach.size and np.any((reach > paper[0]) & (reach < paper[1])):
+        return band("paper", design, reach, None,
+                    "interior optimum and the case reaches best +- band: the paper's rule")
+    if study is None:
+        if reach.size:
+            return band("stability-check", design, reach, None,
+                        "no case tread reaches the paper band of the paper's best conicity: "
+                        "no conicity band, Des chosen by the direct stability check",
+                        NO_BAND)
+        return band("no-tread", design, reach, None,
+                    "no constructible tread with the paper cone's Z1, Z2")
+    ok = admissible_cones(study, required_speed)
+    by_speed = [int(k) for k in np.argsort(-study.critical_speeds, kind="stable")
+                if k != study.best_index]
+    order = [study.best_index] + [k for k in by_speed if ok[k]] + [k for k in by_speed
+                                                                   if not ok[k]]
+    cfg, k_used = design, study.best_index
+    for k in order:
+        if k != study.best_index:
+            cone = library.conical_tread(float(study.slopes[k]))
+            z1, z2 = contact_points_3mm(cone, study.rail, design.geometry, study.amplitude)
+            cfg = replace(design, z1=z1, z2=z2, best_conicity=float(study.conicities[k]))
+            reach = reachable_conicities(cfg, sample_points)
+        if reach.size:
+            k_used = k
+            break
+    else:
+        return band("no-tread", design, reach, None,
+                    "no constructible tread with the Z1, Z2 of any studied cone (g1/g2 "
+                    "everywhere in the sample): nothing to optimise")
+    switched = "" if k_used == study.best_index else (
+        f"Z1, Z2 from the {'admissible ' if ok[k_used] else ''}cone "
+        f"{study.conicities[k_used]:.3f} (the first cone, by critical speed, whose points give "
+        "constructible treads); ")
+    why = ("the study's optimum is at the edge of the studied range" if not interior
+           else "no tread of the case reaches best +- band")
+    if ok[k_used]:
+        lo_k, hi_k = _run_around(ok, k_used)
+        adm = (float(study.conicities[lo_k]), float(study.conicities[hi_k]))
+        if hi_k == lo_k:  # a single admissible cone: the paper's half-width around it
+            adm = (adm[0] - conicity_band, adm[1] + conicity_band)
+        lim = (max(adm[0], float(reach.min())), min(adm[1], float(reach.max())))
+        if lim[0] < lim[1]:
+            return band("admissible", cfg, reach, adm,
+                        f"{why}: {switched}g3 = conicities of the cones stable to "
+                        f"{required_speed * 3.6:.0f} km/h ({adm[0]:.3f}-{adm[1]:.3f}) that "
+                        f"the case reaches ({lim[0]:.3f}-{lim[1]:.3f})", lim)
+        note = (f"{why}: {switched}the case reaches {reach.min():.3f}-{reach.max():.3f}, "
+                f"outside the admissible {adm[0]:.3f}-{adm[1]:.3f}")
+    elif not ok.any():
+        adm = None
+        note = f"{why}: {switched}no studied cone is stable to {required_speed * 3.6:.0f} km/h"
+    else:
+        adm = None
+        note = (f"{why}: {switched}no admissible cone (stable to {required_speed * 3.6:.0f} "
+                "km/h) gives constructible treads")
+    return band("stability-check", cfg, reach, adm,
+                note + "; no conicity band, Des chosen by the direct stability check", NO_BAND)

@@ -1,0 +1,129 @@
+"""The g3 band rule (edge optimum, unreachable band) and the Des selection (synthetic studies)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from treadopt.assess.conicity_study import ConicityStudyResult, contact_points_3mm, design_cones
+from treadopt.assess.hunting_seeds import SeedCriticalSpeed, SeedRun, SpeedLevel
+from treadopt.optimize.problem import ProfileDesignConfig, design_profile
+from treadopt.profiles import library
+from treadopt.study.band import NO_BAND, case_band, reachable_conicities
+from treadopt.study.selection import select_design
+
+KMH = 1 / 3.6
+CONES = np.linspace(0.032, 0.16, 7)
+
+
+@pytest.fixture(scope="module")
+def cones():
+    slopes, actual = design_cones(CONES)
+    return slopes, actual
+
+
+def study_with(cones, speeds_kmh):
+    """A ConicityStudyResult of the 7 cones 0.032-0.16 with given (conservative) speeds."""
+    slopes, actual = cones
+    v = np.asarray(speeds_kmh, dtype=float) * KMH
+    best = int(np.argmax(v))
+    z1, z2 = contact_points_3mm(library.conical_tread(slopes[best]))
+    return ConicityStudyResult(slopes, actual, v, ("bracketed",) * 7, best, z1, z2,
+                               statistic="conservative", conservative_speeds=v,
+                               median_speeds=v + 5 * KMH)
+
+
+def design_for(study, case):
+    return ProfileDesignConfig.from_conicity_study(study, case)
+
+
+def test_interior_reachable_optimum_keeps_the_papers_band(cones):
+    # best cone 0.096 (index 3 of 0.032..0.16 in steps of 0.0213): case-1 treads on its
+    # points reach 0.108-0.136 (found), inside best +- 0.03 (the example study's band):
+    # the paper's situation, so g3 = best +- band
+    study = study_with(cones, [100, 110, 120, 140, 130, 125, 105])
+    cfg, band = case_band(design_for(study, 1), study, 99 * KMH, 0.03)
+    assert band.rule == "paper" and cfg.limits is None
+    assert band.limits == pytest.approx((study.best_conicity - 0.03, study.best_conicity + 0.03))
+    # with +- 0.01 the same case cannot reach the band (0.086-0.106): the admissible rule
+    _, narrow = case_band(design_for(study, 1), study, 99 * KMH, 0.01)
+    assert narrow.rule == "admissible" and "reaches best +- band" in narrow.note
+
+
+def test_edge_optimum_gives_the_admissible_band(cones):
+    # the current wagon model's situation: the critical speed falls with the conicity and
+    # peaks at the edge 0.032; cones 0.032-0.117 are stable to 99 km/h, 0.139 and 0.16 not
+    study = study_with(cones, [150, 145, 140, 120, 105, 95, 90])
+    cfg, band = case_band(design_for(study, 1), study, 99 * KMH, 0.01)
+    assert band.rule == "admissible"
+    assert band.admissible == pytest.approx((study.conicities[0], study.conicities[4]))
+    reach = reachable_conicities(design_for(study, 1))
+    lo, hi = band.limits
+    # computed: the band is the admissible span cut to the sampled reachable conicities
+    assert lo == pytest.approx(max(study.conicities[0], reach.min()))
+    assert hi == pytest.approx(min(study.conicities[4], reach.max()))
+    assert cfg.conicity_limits == band.limits and "edge" in band.note
+
+
+def test_unreachable_band_falls_back_to_the_stability_check(cones):
+    # only the 0.032 cone is admissible: its span (+- band) is below every case-1 tread
+    # built on its points (they reach >= 0.056, computed from the sample), so no band
+    study = study_with(cones, [150, 95, 90, 85, 80, 75, 70])
+    cfg, band = case_band(design_for(study, 1), study, 99 * KMH, 0.01)
+    assert band.rule == "stability-check" and band.limits == NO_BAND
+    assert cfg.conicity_limits == NO_BAND and "direct stability check" in band.note
+    # band_rule = paper keeps the paper's band whatever happens
+    _, paper = case_band(design_for(study, 1), study, 99 * KMH, 0.01, band_rule="paper")
+    assert paper.rule == "paper"
+
+
+def test_case_without_a_tread_takes_the_points_of_another_cone(cones):
+    # case 2 cannot construct a tread with the 0.032 cone's points (g1/g2 everywhere in
+    # the sample, found); the rule takes the points of the next cone by critical speed
+    # that gives constructible treads
+    study = study_with(cones, [150, 145, 140, 120, 105, 95, 90])
+    assert reachable_conicities(design_for(study, 2)).size == 0
+    cfg, band = case_band(design_for(study, 2), study, 99 * KMH, 0.01)
+    assert band.rule in ("admissible", "stability-check")
+    assert band.cone_conicity != pytest.approx(study.best_conicity)
+    assert band.reachable is not None and reachable_conicities(cfg).size > 0
+
+
+def _check_result(unstable_at_kmh):
+    """A stability-check result: unstable seeds at that speed (or none)."""
+    speeds = [99.0] if unstable_at_kmh is None else [unstable_at_kmh]
+    level = SpeedLevel(speeds[0] * KMH, (
+        SeedRun(speeds[0] * KMH, 1, "stable" if unstable_at_kmh is None else "bogie_hunting",
+                unstable_at_kmh is not None, "limit_cycle", 9e-3, 2.9),))
+    return SeedCriticalSpeed((1,), (level,), 1 * KMH, complete=unstable_at_kmh is None)
+
+
+def test_selection_goes_down_the_ranking():
+    design = ProfileDesignConfig.from_best_conicity(1, 0.107)
+    x = [np.array([0.09 + 0.005 * k, 0.65, -0.0252]) for k in range(4)]
+    ranking = [(x[0], 0.80, {}), (x[1], 0.82, {}), (x[2], 0.85, {}), (x[3], 0.96, {})]
+    verdicts = {0: 99.0, 1: 80.0, 2: None}
+    seen = []
+
+    def check(wheel, speed):
+        k = len(seen)
+        seen.append(speed)
+        return _check_result(verdicts[k])
+
+    sel = select_design(1, ranking, design, 0.95, check, 99 * KMH)
+    assert sel.chosen.rank == 3 and sel.chosen.verdict == "chosen"
+    assert [c.verdict for c in sel.tried] == ["unstable", "unstable", "chosen"]
+    assert sel.tried[1].unstable_speed == pytest.approx(80 * KMH)
+    assert seen == [99 * KMH] * 3
+    assert "candidate #3" in sel.note and "#1 (unstable at 99 km/h)" in sel.note
+    np.testing.assert_array_equal(design_profile(sel.chosen.x, design).height(0.0),
+                                  design_profile(x[2], design).height(0.0))
+    # every candidate better than LM fails: nothing is presented, and the GA's fourth
+    # design (worse than LM) is not tried for stability
+    seen.clear()
+    verdicts.update({2: 70.0})
+    none = select_design(1, ranking, design, 0.95, check, 99 * KMH)
+    assert none.chosen is None and not none.presented and "not presented" in none.note
+    assert none.tried[-1].verdict == "not better than LM" and len(seen) == 3
+    # no check: the GA optimum
+    assert select_design(1, ranking, design, 0.95, None, 99 * KMH).chosen.rank == 1
