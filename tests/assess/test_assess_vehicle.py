@@ -76,10 +76,24 @@ def test_cli_assess_and_hunting_json():
     runner = CliRunner()
     res = runner.invoke(app, ["hunting", "--wheel", "LM", "--excited-length-m", "100",
                               "--ideal-length-m", "120", "--speed-min-kmh", "40",
-                              "--speed-max-kmh", "60", "--tolerance-kmh", "10", "--json"])  # fmt: skip
+                              "--speed-max-kmh", "60", "--tolerance-kmh", "10", "--json",
+                              "--method", "paper"])  # fmt: skip
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["critical_speed_kmh"] == pytest.approx(data["critical_speed"] * 3.6)
+    # the seed ensemble (default method): per-seed runs, classes and the statistic
+    res = runner.invoke(app, ["hunting", "--wheel", "LM", "--excited-length-m", "100",
+                              "--ideal-length-m", "120", "--speed-min-kmh", "50",
+                              "--speed-max-kmh", "70", "--grid-step-kmh", "20",
+                              "--tolerance-kmh", "20", "--seeds", "2", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["format"] == "treadopt.seed_critical_speed/1"
+    assert data["statistic"] == "conservative" and data["seeds"] == [1, 2, "kink"]
+    runs = data["levels"][0]["runs"]
+    assert [r["seed"] for r in runs] == [1, 2, "kink"]
+    assert {"class", "amplitude_mm", "frequency_hz", "criteria"} <= set(runs[0])
+    assert data["levels"][0]["speed_kmh"] == pytest.approx(50.0)
     bad = runner.invoke(app, ["hunting", "--speed-min-kmh", "100", "--speed-max-kmh", "50"])
     assert bad.exit_code == 2
 
@@ -100,12 +114,19 @@ def test_cli_assess_json_and_file(tmp_path):
 
 def test_cli_conicity_study_writes_files(tmp_path):
     args = ["conicity-study", "--out", str(tmp_path), "--n-treads", "3", "--tolerance-kmh", "40",
-            "--excited-length-m", "100", "--ideal-length-m", "120", "--speed-min-kmh", "40"]  # fmt: skip
+            "--excited-length-m", "100", "--ideal-length-m", "120", "--speed-min-kmh", "40",
+            "--seeds", "1", "--no-kink", "--grid-step-kmh", "60"]  # fmt: skip
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     study = ConicityStudyResult.load_json(tmp_path / "conicity_study.json")
     # computed: 3 targets evenly spaced over the paper's 0.032-0.16 (section 3)
     np.testing.assert_allclose(study.conicities, [0.032, 0.096, 0.16], atol=1e-5)
+    # every tread carries its per-seed runs (classes) and the chosen statistic
+    assert len(study.hunting) == 3 and study.statistic == "conservative"
+    assert study.hunting[0]["levels"][0]["runs"][0]["class"] in (
+        "stable", "bogie_hunting", "carbody_sway", "flange_to_flange", "excited_track_failure",
+        "undetermined")
+    assert study.conservative_speeds.shape == (3,)
     assert (tmp_path / "fig3_conicity.png").stat().st_size > 0
     assert (tmp_path / "fig4_critical_speed.png").stat().st_size > 0
     assert "Z1 =" in res.stdout and "best conicity" in res.stdout

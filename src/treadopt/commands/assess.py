@@ -123,19 +123,37 @@ def register(app: typer.Typer) -> None:
         ideal_length: Annotated[
             float, typer.Option("--ideal-length-m", help="Ideal track after it [m].")
         ] = 400.0,
-        seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
+        seed: Annotated[int, typer.Option("--seed", help="(First) irregularity seed.")] = 1,
+        seeds: Annotated[int, typer.Option(
+            "--seeds", help="Irregularity seeds N of the ensemble (method seeds).")] = 10,
+        kink: Annotated[bool, typer.Option(
+            "--kink/--no-kink", help="Add the 15 mm lateral-kink run to the ensemble.")] = True,
+        grid_step_kmh: Annotated[float, typer.Option(
+            "--grid-step-kmh", help="Speed grid of the ensemble scan.")] = 10.0,
+        statistic: Annotated[str, typer.Option(
+            "--statistic", help="conservative (lowest speed with any unstable seed) | median "
+                                "(unstable share crosses 0.5).")] = "conservative",
+        method: Annotated[str, typer.Option(
+            "--method", help="seeds (seed ensemble, classified runs) | paper (one seed, "
+                             "the speed search --search).")] = "seeds",
         search: _Search = "descending",
         step_kmh: _StepKmh = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
         as_json: Annotated[bool, typer.Option("--json", help="JSON on stdout.")] = False,
     ) -> None:
-        """Nonlinear critical hunting speed (paper section 3 method)."""
+        """Nonlinear critical hunting speed (seed ensemble of the paper's section 3 test)."""
         with user_errors():
             if workers < 1:
                 raise InputError("--workers", workers, ">= 1")
             v0, v1, tol = speed_min_kmh / 3.6, speed_max_kmh / 3.6, tolerance_kmh / 3.6
             if not 0 < v0 < v1:
                 raise InputError("--speed-min-kmh/--speed-max-kmh", (v0, v1), "0 < min < max")
+            if method == "seeds":
+                _ensemble_cmd(wheel, rail, v0, v1, tol, excited_length, ideal_length, seed,
+                              seeds, kink, grid_step_kmh, statistic, workers, as_json)
+                return
+            if method != "paper":
+                raise InputError("--method", method, "seeds | paper")
             with _progress() as bar:
                 total = _expected_trials(v0, v1, tol, workers, search, step_kmh / 3.6)
                 task = bar.add_task("hunting runs", total=total)
@@ -170,6 +188,13 @@ def register(app: typer.Typer) -> None:
         excited_length: Annotated[float, typer.Option("--excited-length-m")] = 800.0,
         ideal_length: Annotated[float, typer.Option("--ideal-length-m")] = 400.0,
         seed: Annotated[int, typer.Option("--seed")] = 1,
+        seeds: Annotated[int, typer.Option(
+            "--seeds", help="Irregularity seeds N per tread (seed ensemble).")] = 10,
+        kink: Annotated[bool, typer.Option(
+            "--kink/--no-kink", help="Add the 15 mm lateral-kink run to the ensemble.")] = True,
+        grid_step_kmh: Annotated[float, typer.Option("--grid-step-kmh")] = 10.0,
+        method: Annotated[str, typer.Option(
+            "--method", help="seeds (seed ensemble) | paper (one seed, --search).")] = "seeds",
         search: _Search = "descending",
         step_kmh: _StepKmh = 10.0,
         workers: Annotated[int, typer.Option("--workers", help="Local processes.")] = 1,
@@ -182,12 +207,18 @@ def register(app: typer.Typer) -> None:
         with user_errors():
             if n_treads < 3:
                 raise InputError("--n-treads", n_treads, ">= 3")
+            if seeds < 1:
+                raise InputError("--seeds", seeds, ">= 1")
+            if method not in ("seeds", "paper"):
+                raise InputError("--method", method, "seeds | paper")
             targets = np.linspace(conicity_min, conicity_max, n_treads)
             fn = VehicleCriticalSpeed(
                 None, rail, seed=seed, speed_min=speed_min_kmh / 3.6,
                 speed_max=speed_max_kmh / 3.6, tolerance=tolerance_kmh / 3.6,
                 excited_length=excited_length, ideal_length=ideal_length, search=search,
-                step=step_kmh / 3.6,
+                step=step_kmh / 3.6, method=method,
+                seeds=tuple(range(seed, seed + seeds)) + (("kink",) if kink else ()),
+                grid_step=grid_step_kmh / 3.6,
             )  # fmt: skip
             with _progress() as bar:
                 task = bar.add_task("conical treads", total=n_treads)
@@ -203,6 +234,54 @@ def register(app: typer.Typer) -> None:
                 print_json(study.to_dict())
                 return
             _print_study(study)
+
+
+def _ensemble_cmd(wheel, rail, v0, v1, tol, excited_length, ideal_length, seed, n_seeds, kink,
+                  grid_step_kmh, statistic, workers, as_json) -> None:
+    """``treadopt hunting --method seeds``: the seed-ensemble critical speed."""
+    from treadopt.assess.hunting import VehicleHuntingRun
+    from treadopt.assess.hunting_seeds import seed_critical_speed
+
+    if n_seeds < 1:
+        raise InputError("--seeds", n_seeds, ">= 1")
+    if not grid_step_kmh > 0:
+        raise InputError("--grid-step-kmh", grid_step_kmh, "> 0 km/h")
+    if statistic not in ("conservative", "median"):
+        raise InputError("--statistic", statistic, "conservative | median")
+    ensemble = tuple(range(seed, seed + n_seeds)) + (("kink",) if kink else ())
+    run = VehicleHuntingRun(library.get(wheel), library.get(rail),
+                            excited_length=excited_length, ideal_length=ideal_length, seed=seed)
+    with _progress() as bar:
+        # estimate: the whole grid plus two bisections inside one grid step
+        n_grid = int(np.floor((v1 - v0) / (grid_step_kmh / 3.6) + 1e-9)) + 2
+        n_bis = max(0, int(np.ceil(np.log2(max(grid_step_kmh / 3.6 / tol, 1.0)))))
+        task = bar.add_task("hunting runs", total=(n_grid + 2 * n_bis) * len(ensemble))
+        res = seed_critical_speed(run, ensemble, v0, v1, grid_step_kmh / 3.6, tol,
+                                  max_workers=workers, statistic=statistic,
+                                  progress=lambda _r: bar.advance(task))
+    if as_json:
+        print_json(res.to_dict())
+        return
+    table = Table(title=f"hunting runs {wheel} / {rail}: {len(ensemble)} runs per speed")
+    for col in ("speed [km/h]", "unstable", "Wilson 95 %", "classes"):
+        table.add_column(col)
+    for lv in res.levels:
+        lo, hi = lv.wilson
+        table.add_row(f"{lv.speed * 3.6:.1f}", f"{lv.n_unstable}/{lv.n}", f"{lo:.2f}-{hi:.2f}",
+                      ", ".join(f"{k} {n}" for k, n in sorted(lv.classes.items())))
+    console.print(table)
+    d = res.to_dict()
+
+    def fmt(key, bound=None):
+        v = d[key]
+        note = "" if bound is None or d[bound] == "bracketed" else f" ({d[bound]})"
+        return "-" if v is None else f"{v:.1f} km/h{note}"
+
+    typer.echo(f"critical speed ({statistic}): {res.critical_speed_kmh:.1f} km/h"
+               + ("" if res.bound == "bracketed" else f" ({res.bound})"))
+    typer.echo(f"lowest speed with any unstable run: {fmt('v_any_kmh', 'v_any_bound')}; "
+               f"unstable share crosses 0.5 at {fmt('v50_kmh', 'v50_bound')}; "
+               f"first excited-track failure: {fmt('v_fail_kmh')}")
 
 
 def _fig3(study: ConicityStudyResult, rail: str):
