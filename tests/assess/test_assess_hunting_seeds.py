@@ -125,3 +125,29 @@ def test_stability_check_stops_at_the_first_unstable_speed():
     # from the top: 130 km/h has unstable seeds, nothing below it is run
     assert [round(x.speed * 3.6) for x in bad.levels] == [130] and not bad.complete
     assert isinstance(bad, SeedCriticalSpeed) and bad.v_any_bound == "below_range"
+
+
+@pytest.mark.slow
+def test_wagon_ensemble_is_robust_to_step_halving_and_a_tiny_perturbation():
+    # issue 13 item 3: the seed statistics move by no more than the tolerance when the step
+    # halves or the excitation (and so the state entering the ideal track) changes by 1e-9
+    # relative; LM/CN60 on 150 m + 250 m track, 3 seeds + the kink run, 20 km/h grid
+    # 70-110 km/h bisected to 10 km/h (single runs do change: docs/critical-speed.md)
+    from treadopt.assess.hunting import VehicleHuntingRun
+    from treadopt.profiles import library
+
+    base = VehicleHuntingRun(library.get("LM"), library.get("CN60"), excited_length=150.0,
+                             ideal_length=250.0)
+    tol = 10 * KMH
+
+    def stats(model):
+        res = seed_critical_speed(model, (1, 2, 3, "kink"), 70 * KMH, 110 * KMH, 20 * KMH, tol,
+                                  max_workers=2)
+        return res.v_any, res.v50
+
+    from dataclasses import replace
+
+    ref = stats(base)
+    for variant in (replace(base, step_scale=0.5), replace(base, perturbation=1e-9)):
+        got = stats(variant)
+        assert abs(got[0] - ref[0]) <= tol + 1e-9 and abs(got[1] - ref[1]) <= tol + 1e-9

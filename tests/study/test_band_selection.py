@@ -9,11 +9,19 @@ from treadopt.assess.conicity_study import ConicityStudyResult, contact_points_3
 from treadopt.assess.hunting_seeds import SeedCriticalSpeed, SeedRun, SpeedLevel
 from treadopt.optimize.problem import ProfileDesignConfig, design_profile
 from treadopt.profiles import library
+from treadopt.study import band as band_module
 from treadopt.study.band import NO_BAND, case_band, reachable_conicities
 from treadopt.study.selection import select_design
 
 KMH = 1 / 3.6
 CONES = np.linspace(0.032, 0.16, 7)
+
+
+@pytest.fixture(autouse=True)
+def smaller_sample(monkeypatch):
+    # 128 Sobol points instead of 512 keep these tests short; the found ranges quoted in
+    # the comments hold for both
+    monkeypatch.setattr(band_module, "SAMPLE_POINTS", 128)
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +85,9 @@ def test_unreachable_band_falls_back_to_the_stability_check(cones):
     assert paper.rule == "paper"
 
 
-def test_case_without_a_tread_takes_the_points_of_another_cone(cones):
+def test_case_without_a_tread_takes_the_points_of_another_cone(cones, monkeypatch):
+    # the default 512-point sample: case 2's constructible region is ~0.5 % of its box
+    monkeypatch.setattr(band_module, "SAMPLE_POINTS", 512)
     # case 2 cannot construct a tread with the 0.032 cone's points (g1/g2 everywhere in
     # the sample, found); the rule takes the points of the next cone by critical speed
     # that gives constructible treads

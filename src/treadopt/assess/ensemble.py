@@ -116,13 +116,19 @@ class PairedChange:
     mean_change_se: np.ndarray
     quantile_change_se: np.ndarray
 
+    def passed_columns_at(self, n_se_mean: float = 1.0, n_se_quantile: float = 1.0
+                          ) -> np.ndarray:
+        """Per column: both changes < ``rel_limit`` or < ``n_se`` standard errors."""
+        lim = 100.0 * self.rel_limit
+        m, q = np.abs(self.mean_change), np.abs(self.quantile_change)
+        ok_mean = (m < lim) | (m < n_se_mean * self.mean_se)
+        ok_q = (q < lim) | (q < n_se_quantile * self.quantile_se)
+        return ok_mean & ok_q
+
     @property
     def passed_columns(self) -> np.ndarray:
-        lim = 100.0 * self.rel_limit
-        ok_mean = (np.abs(self.mean_change) < lim) | (np.abs(self.mean_change) < self.mean_se)
-        ok_q = ((np.abs(self.quantile_change) < lim)
-                | (np.abs(self.quantile_change) < self.quantile_se))
-        return ok_mean & ok_q
+        """Per column: the requirement at one standard error."""
+        return self.passed_columns_at(1.0, 1.0)
 
     @property
     def passed(self) -> bool:

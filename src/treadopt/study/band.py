@@ -110,14 +110,15 @@ class CaseBand:
                 "required_speed_kmh": self.required_speed * 3.6, "note": self.note}
 
 
-def reachable_conicities(design: ProfileDesignConfig, n: int = SAMPLE_POINTS) -> np.ndarray:
+def reachable_conicities(design: ProfileDesignConfig, n: int | None = None) -> np.ndarray:
     """Conicities of the constructible treads of a scrambled Sobol sample of the box.
 
-    Deterministic (generator seed 0); designs violating g1/g2 or without a
-    contact solution are left out.
+    ``n`` points (default :data:`SAMPLE_POINTS`); deterministic (generator
+    seed 0); designs violating g1/g2 or without a contact solution are left out.
     """
     from scipy.stats import qmc
 
+    n = SAMPLE_POINTS if n is None else int(n)
     lo, hi = np.asarray(design.lower), np.asarray(design.upper)
     u = qmc.Sobol(lo.size, scramble=True, seed=0).random(n)
     out = []
@@ -147,7 +148,7 @@ def _run_around(mask: np.ndarray, k: int) -> tuple[int, int]:
 
 def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
               required_speed: float, conicity_band: float, band_rule: str = "auto",
-              sample_points: int = SAMPLE_POINTS) -> tuple[ProfileDesignConfig, CaseBand]:
+              sample_points: int | None = None) -> tuple[ProfileDesignConfig, CaseBand]:
     """The design configuration of a case with its g3 band (module docstring).
 
     Parameters
@@ -161,7 +162,8 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
     required_speed : float, m/s (stability margin x running speed).
     conicity_band : float, half-width of the paper band.
     band_rule : "auto" or "paper".
-    sample_points : int, Sobol points of the reachability sample.
+    sample_points : int, Sobol points of the reachability sample (default
+        :data:`SAMPLE_POINTS`).
 
     Returns
     -------
