@@ -64,10 +64,10 @@ def test_conservative_and_median_speeds():
     assert res.v_any_bound == "bracketed" and res.v50_bound == "bracketed"
     assert 100.0 - 1e-9 <= res.v_any * 3.6 <= 101.0
     assert 120.0 - 1e-9 <= res.v50 * 3.6 <= 121.0
-    assert res.critical_speed == res.v_any and res.statistic == "conservative"
-    assert 99.0 <= res.stable_speed * 3.6 < 100.0
-    med = scan(statistic="median")
-    assert med.critical_speed == med.v50
+    assert res.critical_speed == res.v50 and res.statistic == "median"
+    assert 119.0 <= res.stable_speed * 3.6 < 120.0
+    cons = scan(statistic="conservative")
+    assert cons.critical_speed == cons.v_any and 99.0 <= cons.stable_speed * 3.6 < 100.0
     lv = {round(x.speed * 3.6, 6): x for x in res.levels}
     assert lv[140.0].share == 1.0 and lv[120.0].share == pytest.approx(0.6)
     assert lv[120.0].wilson == wilson_interval(3, 5)

@@ -89,7 +89,7 @@ def test_cli_assess_and_hunting_json():
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["format"] == "treadopt.seed_critical_speed/1"
-    assert data["statistic"] == "conservative" and data["seeds"] == [1, 2, "kink"]
+    assert data["statistic"] == "median" and data["seeds"] == [1, 2, "kink"]
     runs = data["levels"][0]["runs"]
     assert [r["seed"] for r in runs] == [1, 2, "kink"]
     assert {"class", "amplitude_mm", "frequency_hz", "criteria"} <= set(runs[0])
@@ -122,7 +122,7 @@ def test_cli_conicity_study_writes_files(tmp_path):
     # computed: 3 targets evenly spaced over the paper's 0.032-0.16 (section 3)
     np.testing.assert_allclose(study.conicities, [0.032, 0.096, 0.16], atol=1e-5)
     # every tread carries its per-seed runs (classes) and the chosen statistic
-    assert len(study.hunting) == 3 and study.statistic == "conservative"
+    assert len(study.hunting) == 3 and study.statistic == "median"
     assert study.hunting[0]["levels"][0]["runs"][0]["class"] in (
         "stable", "bogie_hunting", "carbody_sway", "flange_to_flange", "excited_track_failure",
         "undetermined")

@@ -59,7 +59,8 @@ def test_stability_and_seed_defaults():
     assert cfg.stability_margin == 1.1 and cfg.band_rule == "auto"
     assert cfg.objective_seeds == 2 and cfg.lift_limit_mm is None
     s = cfg.conicity_study
-    assert s.method == "seeds" and s.seeds == 10 and s.kink and s.statistic == "conservative"
+    assert s.method == "seeds" and s.seeds == 10 and s.kink and s.statistic == "median"
+    assert s.speed_tolerance_kmh == 5.0 and s.grid_step_kmh == 10.0
     runner = paper_scenarios(cfg)
     assert runner.seeds == (1, 2) and dict(runner.options)["lift_limit"] == "flange_height"
     one = paper_scenarios(replace(cfg, objective_seeds=1, irregularity_seed=5))
@@ -264,8 +265,8 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
         assert 0.0 < entry["conicity_3mm"] < 1.0
         assert 70.0 <= entry["critical_speed_kmh"] <= 210.0  # quick search range
         stats = entry["critical_speed_statistics"]  # seed ensemble: 2 seeds + the kink run
-        assert stats["seeds"] == [1, 2, "kink"] and stats["statistic"] == "conservative"
-        assert stats["conservative_kmh"] == entry["critical_speed_kmh"]
+        assert stats["seeds"] == [1, 2, "kink"] and stats["statistic"] == "median"
+        assert stats["median_kmh"] == entry["critical_speed_kmh"]
         assert stats["conservative_kmh"] <= stats["median_kmh"]
         if obj["status"] == "ok":  # the GA objective: mean over the 2 objective seeds
             assert obj["seeds"] == [1, 2] and len(obj["f_seeds"]) == 2

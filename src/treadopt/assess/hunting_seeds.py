@@ -207,8 +207,9 @@ class SeedCriticalSpeed:
     seeds : tuple of int (or str: "kink")
     levels : tuple of SpeedLevel, by speed.
     tolerance : float, bracket width of the refined boundaries, m/s.
-    statistic : "conservative" (``critical_speed`` = ``v_any``, the default)
-        or "median" (``v50``).
+    statistic : "median" (``critical_speed`` = ``v50``, the default: the
+        speed at which the unstable share crosses 0.5) or "conservative"
+        (``v_any``).
     grid : tuple of float, the grid speeds, m/s.
     complete : bool, False if the scan stopped at the first unstable level
         (a stability check, :func:`seed_critical_speed` ``stop_at_unstable``).
@@ -217,7 +218,7 @@ class SeedCriticalSpeed:
     seeds: tuple[int | str, ...]
     levels: tuple[SpeedLevel, ...]
     tolerance: float
-    statistic: str = "conservative"
+    statistic: str = "median"
     grid: tuple[float, ...] = ()
     complete: bool = True
     method: str = field(default="seed_scan")
@@ -360,7 +361,7 @@ def seed_critical_speed(
     classifier: object | None = None,
     max_workers: int = 1,
     progress: Callable[[SeedRun], None] | None = None,
-    statistic: str = "conservative",
+    statistic: str = "median",
     refine: bool = True,
     stop_at_unstable: bool = False,
     top_levels: int = 2,
@@ -383,7 +384,7 @@ def seed_critical_speed(
     classifier : default :class:`~treadopt.assess.instability.HuntingClassifier`.
     max_workers : local processes over the (speed, seed) runs.
     progress : callback with every finished SeedRun.
-    statistic : "conservative" or "median", what ``critical_speed`` reports.
+    statistic : "median" (default) or "conservative", what ``critical_speed`` reports.
     refine : bisect ``v_any`` and ``v50`` inside their grid step.
     stop_at_unstable : evaluate the grid from the top speed down and stop
         after the first speed with an unstable seed (a stability check: "is

@@ -131,8 +131,8 @@ def register(app: typer.Typer) -> None:
         grid_step_kmh: Annotated[float, typer.Option(
             "--grid-step-kmh", help="Speed grid of the ensemble scan.")] = 10.0,
         statistic: Annotated[str, typer.Option(
-            "--statistic", help="conservative (lowest speed with any unstable seed) | median "
-                                "(unstable share crosses 0.5).")] = "conservative",
+            "--statistic", help="median (unstable share crosses 0.5) | conservative (lowest "
+                                "speed with any unstable seed).")] = "median",
         method: Annotated[str, typer.Option(
             "--method", help="seeds (seed ensemble, classified runs) | paper (one seed, "
                              "the speed search --search).")] = "seeds",

@@ -77,8 +77,13 @@ class ConicitySettings:
         Best conicity used when ``run`` is False (paper §3, Fig. 4).
     speed_min_kmh, speed_max_kmh : float, default 60, 250
         Search range of the critical speed [km/h] (paper §5.3: 135-142 km/h).
-    speed_tolerance_kmh : float, default 1
-        Final bracket width of the speed search [km/h].
+    speed_tolerance_kmh : float, default 5
+        Final bracket width of the speed search [km/h]: the 10 km/h grid
+        bisected once.  The ensemble's own resolution is coarser than a
+        finer bracket: halving the step or a 1e-9 change of the excitation
+        moved the median critical speed of LM and the cones by up to 3.1
+        km/h with N = 10 (docs/critical-speed.md), and each halving costs
+        N + 1 runs per boundary.
     search : str, default "descending"
         Speed search (:func:`~treadopt.assess.hunting.find_critical_speed`):
         "descending" is the paper's procedure (§3: lower the speed from the
@@ -108,10 +113,13 @@ class ConicitySettings:
     grid_step_kmh : float, default 10
         Speed grid of the ensemble scan [km/h] (the boundaries are then
         bisected to ``speed_tolerance_kmh``).
-    statistic : str, default "conservative"
-        The critical speed reported and used: "conservative" (lowest speed
-        with any unstable seed, failures included) or "median" (where the
-        unstable share crosses 0.5).
+    statistic : str, default "median"
+        The critical speed reported and used to pick the best conicity:
+        "median" (where the unstable share crosses 0.5, robust to the step
+        and to round-off) or "conservative" (lowest speed with any unstable
+        run, failures included; one chaotic seed can move it by 17 km/h).
+        The admissible cones of the g3 band rule and the Des check always
+        use the conservative figure.
     kink : bool, default True
         Add a run excited by a single 15 mm lateral kink (the large initial
         offset of the recommended protocol, which reaches a co-existing
@@ -126,7 +134,7 @@ class ConicitySettings:
     paper_best_conicity: float = 0.107
     speed_min_kmh: float = 60.0
     speed_max_kmh: float = 250.0
-    speed_tolerance_kmh: float = 1.0
+    speed_tolerance_kmh: float = 5.0
     excited_length: float = 800.0
     ideal_length: float = 400.0
     search: str = "descending"
@@ -134,7 +142,7 @@ class ConicitySettings:
     method: str = "seeds"
     seeds: int = 10
     grid_step_kmh: float = 10.0
-    statistic: str = "conservative"
+    statistic: str = "median"
     kink: bool = True
 
     def __post_init__(self) -> None:

@@ -151,7 +151,7 @@ class VehicleCriticalSpeed:
     grid_step : float
         [m/s].
     statistic : str
-        "conservative" or "median".
+        "median" (default) or "conservative".
 
     References
     ----------
@@ -174,7 +174,7 @@ class VehicleCriticalSpeed:
     method: str = "seeds"
     seeds: tuple[int, ...] | None = None
     grid_step: float = 10.0 * _KMH
-    statistic: str = "conservative"
+    statistic: str = "median"
 
     @classmethod
     def from_settings(cls, s: ConicitySettings, wagon: WagonParameters | None, rail: str,
