@@ -57,12 +57,12 @@ def test_stability_and_seed_defaults():
     # EN 14363: running stability at 1.1 x the admissible speed; the seed ensembles of
     # docs/critical-speed.md and docs/objective-seeds.md (N re-measured by the benchmarks)
     assert cfg.stability_margin == 1.1 and cfg.band_rule == "auto"
-    assert cfg.objective_seeds == 2 and cfg.lift_limit_mm is None
+    assert cfg.objective_seeds == 3 and cfg.lift_limit_mm is None
     s = cfg.conicity_study
     assert s.method == "seeds" and s.seeds == 10 and s.kink and s.statistic == "median"
     assert s.speed_tolerance_kmh == 5.0 and s.grid_step_kmh == 10.0
     runner = paper_scenarios(cfg)
-    assert runner.seeds == (1, 2) and dict(runner.options)["lift_limit"] == "flange_height"
+    assert runner.seeds == (1, 2, 3) and dict(runner.options)["lift_limit"] == "flange_height"
     one = paper_scenarios(replace(cfg, objective_seeds=1, irregularity_seed=5))
     assert one.seeds == (5,)
 

@@ -250,12 +250,13 @@ class StudyConfig:
         ``((lower...), (upper...))`` design bounds [mm]; None = paper Tables 4, 5.
     critical_speeds : bool, default True
         Compute the critical hunting speed of LM, Des1 and Des2 (paper §5.3).
-    objective_seeds : int, default 2
+    objective_seeds : int, default 3
         Irregularity seeds N of the GA objective: f is the mean over the
         seeds ``irregularity_seed`` ... ``irregularity_seed + N - 1``, the
-        same for every design (common random numbers).  2 makes the
+        same for every design (common random numbers).  3 makes the
         standard error of f at most a quarter of the LM - best-design
-        difference on the current wagon model (docs/objective-seeds.md;
+        difference on the current wagon model (std of f 0.055 per seed,
+        difference 0.147; docs/objective-seeds.md;
         ``benchmarks/bench_objective_seeds.py`` re-measures it).
     lift_limit_mm : float or None, default None
         Wheel lift that stops a scenario run [mm]; None: the wheel's flange
@@ -295,7 +296,7 @@ class StudyConfig:
     case1_bounds_mm: tuple | None = None
     case2_bounds_mm: tuple | None = None
     critical_speeds: bool = True
-    objective_seeds: int = 2
+    objective_seeds: int = 3
     lift_limit_mm: float | None = None
     stability_margin: float = 1.1
     max_candidates: int = 20
@@ -380,6 +381,7 @@ class StudyConfig:
             length_scale=0.25,
             conicity_band=0.03,
             max_candidates=5,
+            objective_seeds=2,
             conicity_study=ConicitySettings(
                 n_treads=5, speed_min_kmh=70.0, speed_max_kmh=210.0, speed_tolerance_kmh=10.0,
                 search_step_kmh=20.0, excited_length=150.0, ideal_length=230.0, seeds=2,
