@@ -7,10 +7,12 @@ lateral motion decays on the ideal track and unstable if an oscillation of
 constant (or growing) amplitude persists; a derailment also means unstable.
 The nonlinear critical speed is the lowest unstable speed, found here by
 bisection (or k-section when several speeds run in parallel) to a tolerance.
-The ramp-down method (item 3) is offered as the analysis of a
-``(time, speed, y)`` record from a model that can vary the speed (the
-treadopt wagon model runs at constant speed, so :func:`critical_speed` uses
-the paper's method).
+:func:`ramp_down_critical_speed` analyses a ``(time, speed, y)`` record of
+the ramp-down method; :mod:`treadopt.assess.ramp_down` runs it with the
+wagon's speed profile.  One run per speed measures one irregularity sample:
+:mod:`treadopt.assess.hunting_seeds` gives the seed-ensemble critical speed
+and :mod:`treadopt.assess.instability` the engineering criteria by which a
+run is judged (docs/critical-speed.md).
 
 Everything works with any model through a callable ``run(speed)`` that
 returns a :class:`HuntingRun` (or a ``(time, lateral_displacement)`` tuple).
