@@ -31,7 +31,7 @@ from treadopt.assess.ensemble import paired_change, seed_spread, seeds_for_resol
 from treadopt.assess.objective import paper_objective
 from treadopt.optimize.problem import ProfileDesignConfig, design_profile
 from treadopt.profiles import library
-from treadopt.profiles.measures import flange_height
+from treadopt.assess.hunting import flange_lift_limit
 from treadopt.study.scenarios import curving_section
 from treadopt.vehicle import run_scenario, wagon_contact
 
@@ -53,7 +53,7 @@ def job(args):
     spec, seed, scale, halve, lift = args
     wheel = wheel_of(spec)
     contact = wagon_contact(wheel, library.get("CN60"))
-    lift_limit = flange_height(wheel) if lift is None else lift
+    lift_limit = flange_lift_limit(wheel) if lift is None else lift
     t0 = time.perf_counter()
     runs, step = [], None
     for name in ("paper-straight", "paper-curve"):

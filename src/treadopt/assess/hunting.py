@@ -134,6 +134,42 @@ class OscillationVerdict:
         return self.verdict != "decaying"
 
 
+def schmitt_half_cycles(y: np.ndarray, hysteresis: float) -> tuple[np.ndarray, np.ndarray]:
+    """Half-cycles of a signal by a Schmitt trigger of +-``hysteresis``.
+
+    Returns (starts, signs): the first sample of every half-cycle and its
+    sign (+1 / -1; 0 for a leading part that never left the band).  Noise
+    below the hysteresis does not start a half-cycle.  Empty arrays if the
+    signal never leaves the band.
+    """
+    state = np.where(y > hysteresis, 1, np.where(y < -hysteresis, -1, 0))
+    nz = np.flatnonzero(state)
+    if nz.size == 0:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    idx = np.maximum.accumulate(np.where(state != 0, np.arange(y.size), 0))
+    filled = state[idx]
+    filled[: nz[0]] = 0
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(filled) != 0) + 1])
+    return starts, filled[starts]
+
+
+def last_oscillation(time: np.ndarray, y: np.ndarray, floor: float,
+                     start: float = -np.inf) -> tuple[float | None, float]:
+    """Time of the last half-cycle peak >= ``floor`` after ``start`` over all
+    columns of ``y`` (each about its median), and the mean half-period of
+    its last five peaks; (None, 0) if there is none."""
+    det = LimitCycleDetector(amplitude_floor=floor)
+    y2 = y.reshape(time.size, -1)
+    last, half_period = None, 0.0
+    for j in range(y2.shape[1]):
+        peaks, times = det._half_cycles(time, y2[:, j] - np.median(y2[:, j]))
+        hit = times[(peaks >= floor) & (times >= start)]
+        if hit.size and (last is None or hit[-1] > last):
+            last = float(hit[-1])
+            half_period = float(np.mean(np.diff(hit[-5:]))) if hit.size > 1 else 0.0
+    return last, half_period
+
+
 @dataclass(frozen=True)
 class LimitCycleDetector:
     """Envelope-based detector of decaying, growing and limit-cycle motion.
@@ -180,15 +216,9 @@ class LimitCycleDetector:
             raise InputError("tolerance", self.tolerance, "0 < tolerance < 1")
 
     def _half_cycles(self, t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        h = 0.5 * self.amplitude_floor
-        state = np.where(y > h, 1, np.where(y < -h, -1, 0))
-        nz = np.flatnonzero(state)
-        if nz.size == 0:
+        starts, _ = schmitt_half_cycles(y, 0.5 * self.amplitude_floor)
+        if starts.size == 0:
             return np.zeros(0), np.zeros(0)
-        idx = np.maximum.accumulate(np.where(state != 0, np.arange(y.size), 0))
-        filled = state[idx]
-        filled[: nz[0]] = 0
-        starts = np.concatenate([[0], np.flatnonzero(np.diff(filled) != 0) + 1])
         peaks = np.maximum.reduceat(np.abs(y), starts)
         # the first (and a leading below-threshold part) and the last half-cycle
         # may be cut by the window; times are the Schmitt-trigger crossings
@@ -521,17 +551,8 @@ def ramp_down_critical_speed(
         raise InputError("speed, lateral_displacement", (v.shape, y.shape), f"{t.size} samples")
     if np.any(np.diff(v) > 1e-9):
         raise InputError("speed", "increasing somewhere", "non-increasing (a ramp down)")
-    det = LimitCycleDetector(amplitude_floor=amplitude_floor)
-    y2 = y.reshape(t.size, -1)
-    last_time, half_period = -np.inf, 0.0
-    for j in range(y2.shape[1]):
-        peaks, times = det._half_cycles(t, y2[:, j] - np.median(y2[:, j]))
-        above = times[peaks >= amplitude_floor]
-        if above.size and above[-1] > last_time:
-            last_time = float(above[-1])
-            recent = above[-5:]
-            half_period = float(np.mean(np.diff(recent))) if recent.size > 1 else 0.0
-    if not np.isfinite(last_time):
+    last_time, half_period = last_oscillation(t, y, amplitude_floor)
+    if last_time is None:
         return HuntingResult(float(v[0]), float(v[0]), 0.0, "above_range", "ramp_down")
     if last_time >= t[-1] - 4.0 * half_period:
         return HuntingResult(float(v[-1]), None, 0.0, "below_range", "ramp_down")
@@ -565,6 +586,14 @@ def _profile_key(profile: Profile) -> bytes:
                  np.ascontiguousarray(z)):
         h.update(part)
     return h.digest()
+
+
+def flange_lift_limit(wheel: Profile) -> float:
+    """Wheel lift [m] at which the flange is above the rail head: the flange
+    height Sh (EN 15313; 27 mm for LM), within the vehicle model's 1-50 mm."""
+    from treadopt.profiles.measures import flange_height
+
+    return float(min(max(flange_height(wheel), 1e-3), 0.05))
 
 
 def hunting_contact(wheel: Profile, rail: Profile, wagon: WagonParameters):
@@ -661,9 +690,7 @@ class VehicleHuntingRun:
     def _lift_limit(self) -> float:
         if self.lift_limit is not None:
             return float(self.lift_limit)
-        from treadopt.profiles.measures import flange_height
-
-        return float(min(max(flange_height(self.wheel), 1e-3), 0.05))
+        return flange_lift_limit(self.wheel)
 
     def __call__(self, speed: float, seed: int | str | None = None) -> HuntingRun:
         """Run at ``speed`` (m/s) on the irregularity ``seed`` (default ``self.seed``)."""

@@ -244,21 +244,17 @@ def _flank_share(y: np.ndarray, angle: np.ndarray, threshold: float, floor: floa
     """
     from scipy.signal import detrend
 
+    from treadopt.assess.hunting import schmitt_half_cycles
+
     yd = detrend(y, type="linear")
-    h = 0.5 * floor
-    state = np.where(yd > h, 1, np.where(yd < -h, -1, 0))
-    nz = np.flatnonzero(state)
-    if nz.size < 2:
+    starts, signs = schmitt_half_cycles(yd, 0.5 * floor)
+    if starts.size < 2:
         return 0.0
-    idx = np.maximum.accumulate(np.where(state != 0, np.arange(yd.size), 0))
-    filled = state[idx]
-    filled[: nz[0]] = 0
-    starts = np.concatenate([[0], np.flatnonzero(np.diff(filled) != 0) + 1])
     ends = np.concatenate([starts[1:], [yd.size]])
     shares = []
     for sign, side in ((1, 0), (-1, 1)):
         hits = [bool(np.any(angle[a:b, side] >= threshold))
-                for a, b in zip(starts, ends, strict=True) if filled[a] == sign]
+                for a, b, g in zip(starts, ends, signs, strict=True) if g == sign]
         hits = hits[1:-1] if len(hits) > 2 else hits  # cut half-cycles at the window ends
         shares.append(float(np.mean(hits)) if hits else 0.0)
     return min(shares)

@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from treadopt.assess._io import json_safe, write_json_atomic
-from treadopt.assess.hunting import LimitCycleDetector, hunting_contact
+from treadopt.assess.hunting import flange_lift_limit, hunting_contact, last_oscillation
 from treadopt.assess.safety import axle_lateral_force, prudhomme_limit
 from treadopt.assess.signals import butter_bandpass, sliding_mean_distance
 from treadopt.errors import InputError
@@ -127,14 +127,7 @@ def ramp_down_readings(time, speed, lateral_displacement, distance=None, lateral
     after = t >= ramp_start
     if np.any(np.diff(v[after]) > 1e-9):
         raise InputError("speed", "increasing after ramp_start", "non-increasing (a ramp down)")
-    det = LimitCycleDetector(amplitude_floor=amplitude_floor)
-    last, half_period = None, 0.0
-    for j in range(y.shape[1]):
-        peaks, times = det._half_cycles(t, y[:, j] - np.median(y[:, j]))
-        hit = times[(peaks >= amplitude_floor) & (times >= ramp_start)]
-        if hit.size and (last is None or hit[-1] > last):
-            last = float(hit[-1])
-            half_period = float(np.mean(np.diff(hit[-5:]))) if hit.size > 1 else 0.0
+    last, half_period = last_oscillation(t, y, amplitude_floor, ramp_start)
     out = {"envelope": _reading(t, v, last, ramp_start, 4.0 * half_period + 1e-9,
                                 amplitude_floor)}
     if distance is None or lateral_force is None or static_wheel_load is None:
@@ -243,7 +236,6 @@ class VehicleRampDown:
     def __call__(self) -> RampDownResult:
         import time as _time
 
-        from treadopt.profiles.measures import flange_height
         from treadopt.vehicle import SpeedProfile
         from treadopt.vehicle.simulate import automatic_step, simulate
 
@@ -264,8 +256,7 @@ class VehicleRampDown:
         step = None
         if self.step_scale != 1.0:
             step = self.step_scale * min(automatic_step(wagon, c, self.v_end) for c in contact)
-        lift = (min(max(flange_height(self.wheel), 1e-3), 0.05) if self.lift_limit is None
-                else float(self.lift_limit))
+        lift = flange_lift_limit(self.wheel) if self.lift_limit is None else self.lift_limit
         t0 = _time.perf_counter()
         res = simulate(wagon, None, None, line, irr, profile, contact=contact,
                        creep_law=self.creep_law, lift_limit=lift, step=step)

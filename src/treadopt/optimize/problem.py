@@ -175,9 +175,9 @@ class VehicleScenarios:
         options = dict(self.options)
         seeds = options.pop("seeds", None)
         if options.get("lift_limit") == "flange_height":
-            from treadopt.profiles.measures import flange_height
+            from treadopt.assess.hunting import flange_lift_limit
 
-            options["lift_limit"] = float(min(max(flange_height(wheel), 1e-3), 0.05))
+            options["lift_limit"] = flange_lift_limit(wheel)
         contact = wagon_contact(wheel, rail, geometry=geometry, wagon=options.get("wagon"))
         if seeds is None:
             for name in scenarios:
