@@ -67,6 +67,12 @@ def test_vehicle_hunting_run_judges_ideal_part():
     # computed: judged from 100 m + 40 m delay at 60 km/h
     assert out.analysis_start == pytest.approx(140.0 / (60 / 3.6))
     assert out.lateral_displacement.shape[1] == 4
+    # the classifier's channels come along; the run stops only at a lift beyond the
+    # flange height (LM: 27 mm, TB/T 449), not at 5 mm
+    assert {"sideframe_lateral_acceleration", "contact_angle", "wheel_lateral_force"} <= set(
+        out.channels)
+    assert run._lift_limit() == pytest.approx(0.027, abs=1e-6)
+    assert np.degrees(out.flange_angle) == pytest.approx(70.0, abs=0.05)
 
 
 def test_cli_assess_and_hunting_json(tmp_path):
@@ -74,11 +80,26 @@ def test_cli_assess_and_hunting_json(tmp_path):
     res = runner.invoke(app, ["hunting", "--wheel", "LM", "--excited-length-m", "100",
                               "--ideal-length-m", "120", "--speed-min-kmh", "40",
                               "--speed-max-kmh", "60", "--tolerance-kmh", "10", "--json",
-                              "--out", str(tmp_path)])  # fmt: skip
+                              "--method", "paper", "--out", str(tmp_path)])  # fmt: skip
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["critical_speed_kmh"] == pytest.approx(data["critical_speed"] * 3.6)
     assert (tmp_path / "hunting.json").is_file()  # --out is a folder, as for every command
+    # the seed ensemble (default method): per-seed runs, classes and the statistic
+    res = runner.invoke(app, ["hunting", "--wheel", "LM", "--excited-length-m", "100",
+                              "--ideal-length-m", "120", "--speed-min-kmh", "50",
+                              "--speed-max-kmh", "70", "--grid-step-kmh", "20",
+                              "--tolerance-kmh", "20", "--seeds", "2", "--json",
+                              "--out", str(tmp_path / "seeds")])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["format"] == "treadopt.seed_critical_speed/1"
+    assert data["statistic"] == "median" and data["seeds"] == [1, 2, "kink"]
+    runs = data["levels"][0]["runs"]
+    assert [r["seed"] for r in runs] == [1, 2, "kink"]
+    assert {"class", "amplitude_mm", "frequency_hz", "criteria"} <= set(runs[0])
+    assert data["levels"][0]["speed_kmh"] == pytest.approx(50.0)
+    assert (tmp_path / "seeds" / "hunting.json").is_file()
     bad = runner.invoke(app, ["hunting", "--speed-min-kmh", "100", "--speed-max-kmh", "50"])
     assert bad.exit_code == 2
 
@@ -99,12 +120,19 @@ def test_cli_assess_json_and_file(tmp_path):
 
 def test_cli_conicity_study_writes_files(tmp_path):
     args = ["conicity-study", "--out", str(tmp_path), "--n-treads", "3", "--tolerance-kmh", "40",
-            "--excited-length-m", "100", "--ideal-length-m", "120", "--speed-min-kmh", "40"]  # fmt: skip
+            "--excited-length-m", "100", "--ideal-length-m", "120", "--speed-min-kmh", "40",
+            "--seeds", "1", "--no-kink", "--grid-step-kmh", "60"]  # fmt: skip
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     study = ConicityStudyResult.load_json(tmp_path / "conicity_study.json")
     # computed: 3 targets evenly spaced over the paper's 0.032-0.16 (section 3)
     np.testing.assert_allclose(study.conicities, [0.032, 0.096, 0.16], atol=1e-5)
+    # every tread carries its per-seed runs (classes) and the chosen statistic
+    assert len(study.hunting) == 3 and study.statistic == "median"
+    assert study.hunting[0]["levels"][0]["runs"][0]["class"] in (
+        "stable", "bogie_hunting", "carbody_sway", "flange_to_flange", "excited_track_failure",
+        "undetermined")
+    assert study.conservative_speeds.shape == (3,)
     assert (tmp_path / "fig3_conicity.png").stat().st_size > 0
     assert (tmp_path / "fig4_critical_speed.png").stat().st_size > 0
     assert "Z1 =" in res.stdout and "best conicity" in res.stdout

@@ -7,10 +7,12 @@ lateral motion decays on the ideal track and unstable if an oscillation of
 constant (or growing) amplitude persists; a derailment also means unstable.
 The nonlinear critical speed is the lowest unstable speed, found here by
 bisection (or k-section when several speeds run in parallel) to a tolerance.
-The ramp-down method (item 3) is offered as the analysis of a
-``(time, speed, y)`` record from a model that can vary the speed (the
-treadopt wagon model runs at constant speed, so :func:`critical_speed` uses
-the paper's method).
+:func:`ramp_down_critical_speed` analyses a ``(time, speed, y)`` record of
+the ramp-down method; :mod:`treadopt.assess.ramp_down` runs it with the
+wagon's speed profile.  One run per speed measures one irregularity sample:
+:mod:`treadopt.assess.hunting_seeds` gives the seed-ensemble critical speed
+and :mod:`treadopt.assess.instability` the engineering criteria by which a
+run is judged (docs/critical-speed.md).
 
 Everything works with any model through a callable ``run(speed)`` that
 returns a :class:`HuntingRun` (or a ``(time, lateral_displacement)`` tuple).
@@ -28,10 +30,11 @@ References
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Protocol
 
@@ -43,7 +46,7 @@ from treadopt.assess.signals import check_signal
 from treadopt.errors import InputError
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
-from treadopt.track import Line, Straight, synthesize
+from treadopt.track import Line, Straight, lateral_kink, synthesize
 from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.simulate import simulate
 
@@ -73,13 +76,26 @@ class HuntingRun:
     lateral_displacement : array (n,) or (n, n_wheelsets), m.
     status : "ok", or the simulation status ("derailed", "blew_up", ...),
         which counts as unstable.
-    analysis_start : float, s; start of the ideal-track part that is judged.
+    analysis_start : float, s; start of the ideal-track part that is judged
+        (before it: the excited part).
+    channels : dict or None, further channels of the run (names and shapes of
+        :class:`treadopt.vehicle.SimulationResult`) used by
+        :class:`~treadopt.assess.instability.HuntingClassifier`.
+    distance : array (n,) or None, car-centre position, m.
+    static_wheel_load : array (n_wheelsets, 2) or None, N.
+    flange_angle : float or None, Nadal angle of the wheel's flange, rad.
+    message : str, what the simulation said (failure time and place).
     """
 
     time: np.ndarray
     lateral_displacement: np.ndarray
     status: str = "ok"
     analysis_start: float = 0.0
+    channels: dict | None = None
+    distance: np.ndarray | None = None
+    static_wheel_load: np.ndarray | None = None
+    flange_angle: float | None = None
+    message: str = ""
 
 
 class HuntingModel(Protocol):
@@ -116,6 +132,42 @@ class OscillationVerdict:
     def unstable(self) -> bool:
         """True unless the motion decays (an undetermined run counts as unstable)."""
         return self.verdict != "decaying"
+
+
+def schmitt_half_cycles(y: np.ndarray, hysteresis: float) -> tuple[np.ndarray, np.ndarray]:
+    """Half-cycles of a signal by a Schmitt trigger of +-``hysteresis``.
+
+    Returns (starts, signs): the first sample of every half-cycle and its
+    sign (+1 / -1; 0 for a leading part that never left the band).  Noise
+    below the hysteresis does not start a half-cycle.  Empty arrays if the
+    signal never leaves the band.
+    """
+    state = np.where(y > hysteresis, 1, np.where(y < -hysteresis, -1, 0))
+    nz = np.flatnonzero(state)
+    if nz.size == 0:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    idx = np.maximum.accumulate(np.where(state != 0, np.arange(y.size), 0))
+    filled = state[idx]
+    filled[: nz[0]] = 0
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(filled) != 0) + 1])
+    return starts, filled[starts]
+
+
+def last_oscillation(time: np.ndarray, y: np.ndarray, floor: float,
+                     start: float = -np.inf) -> tuple[float | None, float]:
+    """Time of the last half-cycle peak >= ``floor`` after ``start`` over all
+    columns of ``y`` (each about its median), and the mean half-period of
+    its last five peaks; (None, 0) if there is none."""
+    det = LimitCycleDetector(amplitude_floor=floor)
+    y2 = y.reshape(time.size, -1)
+    last, half_period = None, 0.0
+    for j in range(y2.shape[1]):
+        peaks, times = det._half_cycles(time, y2[:, j] - np.median(y2[:, j]))
+        hit = times[(peaks >= floor) & (times >= start)]
+        if hit.size and (last is None or hit[-1] > last):
+            last = float(hit[-1])
+            half_period = float(np.mean(np.diff(hit[-5:]))) if hit.size > 1 else 0.0
+    return last, half_period
 
 
 @dataclass(frozen=True)
@@ -164,15 +216,9 @@ class LimitCycleDetector:
             raise InputError("tolerance", self.tolerance, "0 < tolerance < 1")
 
     def _half_cycles(self, t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        h = 0.5 * self.amplitude_floor
-        state = np.where(y > h, 1, np.where(y < -h, -1, 0))
-        nz = np.flatnonzero(state)
-        if nz.size == 0:
+        starts, _ = schmitt_half_cycles(y, 0.5 * self.amplitude_floor)
+        if starts.size == 0:
             return np.zeros(0), np.zeros(0)
-        idx = np.maximum.accumulate(np.where(state != 0, np.arange(y.size), 0))
-        filled = state[idx]
-        filled[: nz[0]] = 0
-        starts = np.concatenate([[0], np.flatnonzero(np.diff(filled) != 0) + 1])
         peaks = np.maximum.reduceat(np.abs(y), starts)
         # the first (and a leading below-threshold part) and the last half-cycle
         # may be cut by the window; times are the Schmitt-trigger crossings
@@ -238,6 +284,10 @@ class SpeedTrial:
     growth_per_cycle : float.
     frequency : float, Hz.
     status : simulation status.
+    hunting_class : str, class of a
+        :class:`~treadopt.assess.instability.HuntingClassifier` ("" when
+        judged by the envelope only).
+    criteria : tuple of str, criteria the run violated (classifier only).
     """
 
     speed: float
@@ -246,10 +296,14 @@ class SpeedTrial:
     growth_per_cycle: float
     frequency: float
     status: str
+    hunting_class: str = ""
+    criteria: tuple[str, ...] = ()
 
     @property
     def unstable(self) -> bool:
-        """True unless the motion decayed."""
+        """Classifier: the class is not "stable"; envelope only: the motion did not decay."""
+        if self.hunting_class:
+            return self.hunting_class != "stable"
         return self.verdict != "decaying"
 
 
@@ -315,7 +369,8 @@ def _trial(run: HuntingModel, detector: LimitCycleDetector, speed: float) -> Spe
     r = _as_run(run(speed))
     v = detector.classify_run(r)
     return SpeedTrial(
-        float(speed), v.verdict, v.amplitude, v.growth_per_cycle, v.frequency, r.status
+        float(speed), v.verdict, v.amplitude, v.growth_per_cycle, v.frequency, r.status,
+        getattr(v, "hunting_class", ""), tuple(getattr(v, "criteria", ())),
     )
 
 
@@ -496,17 +551,8 @@ def ramp_down_critical_speed(
         raise InputError("speed, lateral_displacement", (v.shape, y.shape), f"{t.size} samples")
     if np.any(np.diff(v) > 1e-9):
         raise InputError("speed", "increasing somewhere", "non-increasing (a ramp down)")
-    det = LimitCycleDetector(amplitude_floor=amplitude_floor)
-    y2 = y.reshape(t.size, -1)
-    last_time, half_period = -np.inf, 0.0
-    for j in range(y2.shape[1]):
-        peaks, times = det._half_cycles(t, y2[:, j] - np.median(y2[:, j]))
-        above = times[peaks >= amplitude_floor]
-        if above.size and above[-1] > last_time:
-            last_time = float(above[-1])
-            recent = above[-5:]
-            half_period = float(np.mean(np.diff(recent))) if recent.size > 1 else 0.0
-    if not np.isfinite(last_time):
+    last_time, half_period = last_oscillation(t, y, amplitude_floor)
+    if last_time is None:
         return HuntingResult(float(v[0]), float(v[0]), 0.0, "above_range", "ramp_down")
     if last_time >= t[-1] - 4.0 * half_period:
         return HuntingResult(float(v[-1]), None, 0.0, "below_range", "ramp_down")
@@ -514,6 +560,52 @@ def ramp_down_critical_speed(
     # resolution: speed lost during one oscillation period around the end
     v_next = float(np.interp(last_time + 2.0 * half_period, t, v))
     return HuntingResult(v_crit, v_next, v_crit - v_next, "bracketed", "ramp_down")
+
+
+#: Channels a vehicle hunting run keeps for the classifier (others are dropped
+#: so that a run pickles back from a worker cheaply).
+HUNTING_CHANNELS = (
+    "wheelset_lateral_displacement", "wheelset_yaw", "sideframe_lateral_acceleration",
+    "wheel_lateral_force", "wheel_vertical_force", "contact_angle",
+    "carbody_lateral_displacement", "carbody_yaw", "wheel_lift",
+)
+
+
+#: Contact data kept per process for the hunting runs (content-keyed): a seed
+#: ensemble runs the same wheel many times and the tables cost ~0.15 s each.
+CONTACT_CACHE_SIZE = 4
+_contact_cache: dict = {}
+
+
+def _profile_key(profile: Profile) -> bytes:
+    import hashlib
+
+    s, z = profile.sample(1e-4)
+    h = hashlib.blake2b(digest_size=16)
+    for part in (profile.name.encode(), profile.kind.encode(), np.ascontiguousarray(s),
+                 np.ascontiguousarray(z)):
+        h.update(part)
+    return h.digest()
+
+
+def flange_lift_limit(wheel: Profile) -> float:
+    """Wheel lift [m] at which the flange is above the rail head: the flange
+    height Sh (EN 15313; 27 mm for LM), within the vehicle model's 1-50 mm."""
+    from treadopt.profiles.measures import flange_height
+
+    return float(min(max(flange_height(wheel), 1e-3), 0.05))
+
+
+def hunting_contact(wheel: Profile, rail: Profile, wagon: WagonParameters):
+    """Wagon contact data of ``wheel`` on ``rail``, kept per process (a few entries)."""
+    from treadopt.vehicle.simulate import wagon_contact
+
+    key = (_profile_key(wheel), _profile_key(rail), wagon)
+    if key not in _contact_cache:
+        while len(_contact_cache) >= CONTACT_CACHE_SIZE:
+            _contact_cache.pop(next(iter(_contact_cache)))
+        _contact_cache[key] = wagon_contact(wheel, rail, wagon=wagon)
+    return _contact_cache[key]
 
 
 @dataclass(frozen=True)
@@ -525,7 +617,9 @@ class VehicleHuntingRun:
     20 m by the vehicle model, then over ``ideal_length`` of ideal straight
     track.  The wheelset lateral displacements from ``excited_length +
     analysis_delay`` on (car-centre position; the delay covers the fade and
-    the 13.45 m from the leading to the rear wheelset) are judged.
+    the 13.45 m from the leading to the rear wheelset) are judged; the run
+    also returns the channels :class:`~treadopt.assess.instability.HuntingClassifier`
+    reads (:data:`HUNTING_CHANNELS`).
 
     Attributes
     ----------
@@ -534,15 +628,35 @@ class VehicleHuntingRun:
     excited_length : float, m (the paper: 800 m).
     ideal_length : float, m.
     spectrum : str, irregularity spectrum ("fra5": US class 5).
-    seed : int, seed of the irregularity (the same sample at every speed).
+    seed : int or "kink", seed of the irregularity (the same sample at
+        every speed; ``run(speed, seed)`` overrides it).  "kink": instead of
+        an irregularity sample, a single lateral kink of both rails
+        (``kink_amplitude`` over ``kink_wavelength`` at 20 m), the large
+        initial offset that puts the wheelsets into flange contact and so
+        onto a co-existing large limit cycle (the recommended "large offset"
+        initial state; a small excitation can miss that cycle and make the
+        critical speed come out too high, Polach 2006).
+    kink_amplitude, kink_wavelength : float, m (15 mm over 10 m, a choice:
+        1.5 times the 9-10 mm flangeway clearance of LM/CN60, so that the
+        wheelsets reach flange contact; 10 mm did not put LM onto its
+        limit cycle below 100 km/h, found).
     analysis_delay : float, m.
     creep_law : str, creep law of the vehicle model.
-    lift_limit : float, wheel lift, m, at which the vehicle model stops the
-        run ("lift_off", counted like a derailment: unstable).
+    lift_limit : float or None, wheel lift, m, at which the vehicle model
+        stops the run ("lift_off": the flange is above the rail head, a
+        derailment).  None: the wheel's flange height (EN 15313 Sh; 27 mm
+        for LM).  A lift above 5 mm that stays below it is a safety event
+        of the classifier, not a stop.
+    step_scale : float, factor on the vehicle model's automatic RK4 step
+        (0.5 = step halving, for the robustness check).
+    perturbation : float, relative change of the excitation (the
+        irregularity is multiplied by ``1 + perturbation``); 1e-9 probes the
+        sensitivity to the initial state of the ideal-track part.
 
     References
     ----------
     .. [1] The paper section 3; dynamics.md section 5.1 item 4.
+    .. [2] EN 15313:2016 (flange height Sh).
     """
 
     wheel: Profile
@@ -554,7 +668,11 @@ class VehicleHuntingRun:
     seed: int = 1
     analysis_delay: float = 40.0
     creep_law: str = "she"
-    lift_limit: float = 0.005
+    lift_limit: float | None = None
+    step_scale: float = 1.0
+    perturbation: float = 0.0
+    kink_amplitude: float = 0.015
+    kink_wavelength: float = 10.0
 
     def __post_init__(self) -> None:
         if not self.excited_length > 0:
@@ -562,18 +680,56 @@ class VehicleHuntingRun:
         if not self.ideal_length > self.analysis_delay:
             raise InputError("ideal_length", self.ideal_length,
                              f"> analysis_delay = {self.analysis_delay:g} m")  # fmt: skip
+        if self.lift_limit is not None and not 0 < self.lift_limit <= 0.05:
+            raise InputError("lift_limit", self.lift_limit, "(0, 0.05] m or None")
+        if not 0.05 <= self.step_scale <= 1.0:
+            raise InputError("step_scale", self.step_scale, "0.05 ... 1")
+        if not (math.isfinite(self.perturbation) and abs(self.perturbation) < 1e-3):
+            raise InputError("perturbation", self.perturbation, "|value| < 1e-3")
 
-    def __call__(self, speed: float) -> HuntingRun:
-        """Run at ``speed`` (m/s) and return the wheelset lateral displacements."""
+    def _lift_limit(self) -> float:
+        if self.lift_limit is not None:
+            return float(self.lift_limit)
+        return flange_lift_limit(self.wheel)
+
+    def __call__(self, speed: float, seed: int | str | None = None) -> HuntingRun:
+        """Run at ``speed`` (m/s) on the irregularity ``seed`` (default ``self.seed``)."""
+        from treadopt.assess.instability import flange_angle
+        from treadopt.vehicle.simulate import automatic_step
+
+        seed = self.seed if seed is None else seed
         line = Line((Straight(self.excited_length + self.ideal_length),), name="hunting")
-        irr = synthesize(self.spectrum, self.excited_length, int(self.seed))
-        res = simulate(self.wagon, self.wheel, self.rail, line, irr, float(speed),
-                       creep_law=self.creep_law, lift_limit=self.lift_limit)  # fmt: skip
-        y = res.channels["wheelset_lateral_displacement"] if res.time.size else np.zeros((0, 4))
+        if seed == "kink":
+            irr = lateral_kink(self.excited_length, min(20.0, 0.5 * self.excited_length),
+                               self.kink_amplitude,
+                               min(self.kink_wavelength, 0.4 * self.excited_length))
+        else:
+            irr = synthesize(self.spectrum, self.excited_length, int(seed))
+        if self.perturbation:
+            k = 1.0 + float(self.perturbation)
+            irr = replace(irr, vertical_left=irr.vertical_left * k,
+                          vertical_right=irr.vertical_right * k,
+                          lateral_left=irr.lateral_left * k, lateral_right=irr.lateral_right * k)
+        wagon = WagonParameters() if self.wagon is None else self.wagon
+        contact = hunting_contact(self.wheel, self.rail, wagon)
+        step = None
+        if self.step_scale != 1.0:
+            step = self.step_scale * min(automatic_step(wagon, c, float(speed)) for c in contact)
+        res = simulate(wagon, None, None, line, irr, float(speed), contact=contact,
+                       creep_law=self.creep_law, lift_limit=self._lift_limit(), step=step)
+        n = res.time.size
+        y = res.channels["wheelset_lateral_displacement"] if n else np.zeros((0, 4))
+        channels = {k: v for k, v in res.channels.items() if k in HUNTING_CHANNELS}
+        if "carbody_yaw" in channels and "carbody_lateral_displacement" in channels:
+            # lateral displacement of the car body over the two bogie centres
+            arm = 0.5 * wagon.bogie_centre_distance * np.array([1.0, -1.0])
+            channels["carbody_end_lateral_displacement"] = (
+                channels["carbody_lateral_displacement"][:, None]
+                + arm * channels["carbody_yaw"][:, None])
         start = (self.excited_length + self.analysis_delay) / float(speed)
-        if res.status == "ok" and res.time.size < 4:
-            return HuntingRun(res.time, y, "too_short", start)
-        return HuntingRun(res.time, y, res.status, start)
+        status = "too_short" if res.status == "ok" and n < 4 else res.status
+        return HuntingRun(res.time, y, status, start, channels, res.distance,
+                          res.static_wheel_load, flange_angle(self.wheel), res.message)
 
 
 def critical_speed(
