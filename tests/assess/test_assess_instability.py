@@ -20,7 +20,7 @@ from treadopt.profiles import library
 
 FS = 200.0
 SPEED = 25.0
-P0 = 29.87e3  # static wheel load of the paper's wagon [N] (dynamics.md 2.2: 59.74 kN / 2)
+P0 = 29.87e3  # static wheel load of the paper's wagon [N] (computed: 24 357 kg g / 8)
 
 
 def record(duration=40.0, start=15.0, y_amp=0.0, y_freq=2.5, decay=0.0, cb_amp=0.0,
@@ -75,13 +75,19 @@ def record(duration=40.0, start=15.0, y_amp=0.0, y_freq=2.5, decay=0.0, cb_amp=0
     (dict(y_amp=1.5e-3, y_freq=2.0, sf_amp=2.0, sum_y=4e3), "stable", ()),
     # 9.4 mm reaching the flanks every half-cycle, sum Y 20 kN (rms 14.1 > 12.7 kN)
     (dict(y_amp=9.4e-3, y_freq=3.0, flank=True, sum_y=20e3, cb_amp=4e-3), "flange_to_flange",
-     ("flange_to_flange", "en14363_sum_y")),
+     ("flange_to_flange", "en14363_sum_y", "sustained_amplitude")),
+    # 4 mm sustained, no force or acceleration criterion: beyond the 3 mm tread range
+    (dict(y_amp=4e-3, y_freq=2.5, sf_amp=2.0, sum_y=4e3), "bogie_hunting",
+     ("sustained_amplitude",)),
     # side frames at 10 m/s^2 (> 8, every peak): GB/T 5599 bogie criterion
-    (dict(y_amp=5e-3, y_freq=3.0, sf_amp=10.0, cb_amp=1e-3), "bogie_hunting", ("gbt5599_bogie",)),
+    (dict(y_amp=2.5e-3, y_freq=3.0, sf_amp=10.0, cb_amp=1e-3), "bogie_hunting",
+     ("gbt5599_bogie",)),
     # car body 12 mm at 1.2 Hz over 5 mm wheelsets, sum Y over the limit
-    (dict(y_amp=5e-3, y_freq=1.2, cb_amp=12e-3, sum_y=20e3), "carbody_sway", ("en14363_sum_y",)),
+    (dict(y_amp=5e-3, y_freq=1.2, cb_amp=12e-3, sum_y=20e3), "carbody_sway",
+     ("en14363_sum_y", "sustained_amplitude")),
     # the same car body at 3 Hz is dragged by bogie hunting, not sway
-    (dict(y_amp=5e-3, y_freq=3.0, cb_amp=12e-3, sum_y=20e3), "bogie_hunting", ("en14363_sum_y",)),
+    (dict(y_amp=5e-3, y_freq=3.0, cb_amp=12e-3, sum_y=20e3), "bogie_hunting",
+     ("en14363_sum_y", "sustained_amplitude")),
 ])
 def test_constructed_records(kwargs, cls, criteria):
     out = HuntingClassifier().classify_run(record(**kwargs))
@@ -125,8 +131,12 @@ def test_wheel_lift_is_a_safety_event_not_a_failure():
 
 def test_envelope_only_record_is_not_called_stable_when_sustained():
     t = np.arange(8000) / FS
-    run = HuntingRun(t, 5e-3 * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
+    # 1.5 mm sustained with no channels to judge it by: undetermined (not stable)
+    run = HuntingRun(t, 1.5e-3 * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
     assert HuntingClassifier().classify_run(run).hunting_class == "undetermined"
+    # 5 mm sustained: beyond the 3 mm amplitude criterion, judged without channels
+    run = HuntingRun(t, 5e-3 * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
+    assert HuntingClassifier().classify_run(run).hunting_class == "bogie_hunting"
     decayed = HuntingRun(t, 5e-3 * np.exp(-t) * np.sin(2 * np.pi * 2.5 * t), analysis_start=10.0)
     assert HuntingClassifier().classify_run(decayed).hunting_class == "stable"
 
@@ -165,44 +175,44 @@ def lm_run():
 
 
 def test_subcritical_run_is_stable(lm_run):
-    # LM at 60 km/h: far below the model's hunting onset (85-95 km/h, docs/critical-speed.md)
+    # LM at 60 km/h: far below the model's hunting onset (147 km/h for any seed of the
+    # ensemble, docs/critical-speed.md)
     out = HuntingClassifier().classify_run(lm_run(60 / 3.6, 1))
     assert out.hunting_class == "stable" and out.verdict == "decaying"
 
 
-def test_far_above_critical_speed_hunts_flange_to_flange(lm_run):
-    # LM at 120 km/h: every seed in the model's stability map hunts between the flanges
-    # (~9.4 mm at ~3 Hz, the flangeway clearance of LM/CN60 is 9-10 mm: computed from the
-    # contact table, where the contact angle jumps from 22 to 48 degrees)
-    out = HuntingClassifier().classify_run(lm_run(120 / 3.6, 1))
-    assert out.hunting_class == "flange_to_flange" and "flange_to_flange" in out.criteria
-    assert 8e-3 < out.amplitude < 11e-3 and 2.0 < out.frequency < 4.0
+def test_far_above_critical_speed_hunts(lm_run):
+    # LM at 200 km/h, far above the seed ensemble's onset (147 km/h any seed, 192 km/h
+    # median; docs/critical-speed.md): a sustained ~3 Hz bogie limit cycle beyond the
+    # 3 mm tread range (found: 3.9 mm on seed 1)
+    out = HuntingClassifier().classify_run(lm_run(200 / 3.6, 1))
+    assert out.hunting_class == "bogie_hunting" and "sustained_amplitude" in out.criteria
+    assert 3e-3 < out.amplitude < 9e-3 and 2.0 < out.frequency < 4.0
 
 
 def test_cone_far_above_its_critical_speed_hunts():
-    # cone of conicity 0.107 at 160 km/h (the model's stability map: seeds start to hunt
-    # at 115-140 km/h): a bogie limit cycle near the flanges (9.1 mm, 2.8 Hz on seed 1,
-    # unchanged by a 1e-9 change of the excitation; found), judged on the ideal track
+    # cone of conicity 0.107 at 190 km/h (its ramp-down reading: 140 km/h): a bogie limit
+    # cycle of ~7 mm at ~2.4 Hz on ideal track (found on seeds 1 and 2)
     from treadopt.assess.conicity_study import cone_slope_for_conicity
 
     cone = library.conical_tread(cone_slope_for_conicity(0.107))
     run = VehicleHuntingRun(cone, library.get("CN60"), excited_length=150.0, ideal_length=250.0)
-    out = HuntingClassifier().classify_run(run(160 / 3.6, 1))
+    out = HuntingClassifier().classify_run(run(190 / 3.6, 1))
     assert out.hunting_class in ("bogie_hunting", "flange_to_flange") and not out.failed
     assert out.amplitude > 5e-3 and out.criteria
 
 
 def test_run_that_derails_on_the_excited_part(lm_run):
-    # LM at 170 km/h leaves its contact table within the first 150 m of FRA class 5 track
-    out = HuntingClassifier().classify_run(lm_run(170 / 3.6, 1))
+    # LM at 250 km/h leaves its contact table within the first 150 m of FRA class 5 track
+    out = HuntingClassifier().classify_run(lm_run(250 / 3.6, 1))
     assert out.hunting_class == "excited_track_failure" and out.part == "excited"
     assert out.criteria[0] in ("derailment", "lift_beyond_flange", "flange_climb")
 
 
 def test_classifier_in_the_speed_search(lm_run):
-    res = find_critical_speed(lm_run, 60 / 3.6, 120 / 3.6, tolerance=30 / 3.6,
+    res = find_critical_speed(lm_run, 140 / 3.6, 200 / 3.6, tolerance=30 / 3.6,
                               detector=HuntingClassifier())
-    # computed: 60 km/h stable, 120 km/h flange-to-flange, 90 km/h decides the bracket
+    # computed: 140 km/h stable, 200 km/h bogie hunting, 170 km/h decides the bracket
     assert res.bound == "bracketed"
     assert {e.hunting_class for e in res.evidence} <= set(CLASSES)
-    assert res.evidence[1].hunting_class == "flange_to_flange"
+    assert any(e.hunting_class == "bogie_hunting" for e in res.evidence)

@@ -38,6 +38,7 @@ def test_readings_of_a_synthetic_ramp():
     expected = 40.0 - 0.5 * 15.0  # computed: 32.5 m/s when the cycle stops
     assert r["envelope"].bound == "bracketed"
     assert r["envelope"].speed == pytest.approx(expected, abs=0.3)  # last peak, 0.2 s early
+    assert r["amplitude_3mm"].speed == pytest.approx(expected, abs=0.3)  # 8 mm > 3 mm
     # the 100 m sliding r.m.s. of sum Y (30 kN amplitude: 21.2 kN > 12.7 kN) fades over
     # half a window (~1.5 s at 33 m/s) after the stop
     assert r["en14363_sum_y"].threshold == pytest.approx(0.5 * prudhomme_limit(2 * P0))
@@ -58,23 +59,26 @@ def test_reading_bounds_and_errors():
 
 @pytest.mark.slow
 def test_wagon_ramp_down_agrees_with_the_constant_speed_method():
-    # Both methods on LM/CN60 with the same criterion (EN 14363 sum Y): the ramp from
-    # 110 km/h at 0.5 m/s^2 after a lateral kink, and the ensemble of constant-speed runs
-    # (3 irregularity seeds and a 15 mm lateral kink as the large initial offset; 10 km/h
-    # grid bisected to 2.5 km/h).  The ramp follows the hunting branch down to its end;
-    # constant-speed runs find it only where their perturbation reaches its basin, so
-    # they read at or above the ramp (Polach 2006: a small perturbation gives a critical
-    # speed too high); docs/critical-speed.md compares the two on larger ensembles.
+    # Both methods on LM/CN60 with the same criteria (sustained amplitude >= 3 mm; sum Y
+    # stays below the EN 14363 limit for this light wagon): the ramp from 210 km/h at
+    # 0.5 m/s^2 after a lateral kink, and the ensemble of constant-speed runs (3
+    # irregularity seeds and a 15 mm lateral kink as the large initial offset, 10 km/h
+    # grid bisected to 2.5 km/h).  The ramp follows the hunting branch down to its end,
+    # the constant-speed runs find it only where their perturbation reaches its basin,
+    # so the lowest unstable constant speed lies at or above the ramp reading; Polach
+    # (2006) finds the methods within 10 % of each other.
     lm, rail = library.get("LM"), library.get("CN60")
-    ramp = VehicleRampDown(lm, rail, v_start=110 / 3.6, v_end=60 / 3.6, rate=0.5)()
+    ramp = VehicleRampDown(lm, rail, v_start=210 / 3.6, v_end=100 / 3.6, rate=0.5)()
     assert ramp.status == "ok", ramp.message
-    reading = ramp.readings["en14363_sum_y"]
-    assert reading.bound == "bracketed" and 60 / 3.6 < reading.speed < 110 / 3.6
+    reading = ramp.readings["amplitude_3mm"]
+    assert reading.bound == "bracketed" and 100 / 3.6 < reading.speed < 210 / 3.6
+    assert ramp.critical_speed == pytest.approx(reading.speed)
     scan = seed_critical_speed(VehicleHuntingRun(lm, rail, excited_length=150.0,
                                                  ideal_length=250.0),
-                               (1, 2, 3, "kink"), 70 / 3.6, 110 / 3.6, 10 / 3.6, 2.5 / 3.6,
+                               (1, 2, 3, "kink"), 120 / 3.6, 210 / 3.6, 10 / 3.6, 2.5 / 3.6,
                                max_workers=2)
     assert scan.v_any_bound == "bracketed"
     assert reading.speed <= scan.v_any_ideal + 2.5 / 3.6
-    # the envelope (0.5 mm) dies out no earlier than the sum-Y criterion is met
+    assert scan.v_any_ideal == pytest.approx(reading.speed, rel=0.10)
+    # the envelope (0.5 mm) dies out no earlier than the 3 mm criterion is met
     assert ramp.readings["envelope"].speed <= reading.speed + 1e-9

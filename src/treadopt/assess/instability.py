@@ -12,6 +12,12 @@ same channels) is judged in two parts that answer different questions:
 * **ideal track** (running stability; the last ``judge_length`` of it): the
   run is *unstable* if at least one engineering criterion is violated:
 
+  - ``sustained_amplitude``: a sustained (non-decaying) wheelset
+    oscillation of amplitude >= 3 mm (a stated choice: ±3 mm is the
+    operating range of the tread, the amplitude at which the paper and
+    EN 15302 rate the nominal equivalent conicity, and about a third of the
+    flangeway clearance of LM/CHN60; the 1-2 mm limit cycles of the dry
+    friction stay below it);
   - ``flange_to_flange``: a sustained (non-decaying) wheelset oscillation
     that exhausts the flangeway clearance, i.e. whose excursions reach the
     flange flank (contact angle >= 45 degrees) in at least half of the
@@ -26,8 +32,8 @@ same channels) is judged in two parts that answer different questions:
     freight wagons;
   - ``derailment`` / ``flange_climb`` on the ideal part.
 
-  A sustained oscillation that violates none of them (small friction limit
-  cycles of 1-2 mm) is *stable* with its amplitude reported.  A motion the
+  A sustained oscillation that violates none of them (the small friction
+  limit cycles of 1-2 mm) is *stable* with its amplitude reported.  A motion the
   detector cannot judge (too few cycles, or still growing without violating
   a criterion) is ``undetermined`` and counted as unstable (conservative).
 
@@ -101,6 +107,7 @@ __all__ = [
     "UNSTABLE_CLASSES",
     "FLANK_CONTACT_ANGLE",
     "LIFT_EVENT",
+    "AMPLITUDE_LIMIT",
     "NADAL_FRICTION",
     "NADAL_LENGTH",
     "SUM_Y_WINDOW",
@@ -119,6 +126,9 @@ UNSTABLE_CLASSES = CLASSES[1:]
 FLANK_CONTACT_ANGLE = math.radians(45.0)
 #: Wheel lift recorded as a safety event, m (EN 14363:2016 twist test).
 LIFT_EVENT = 5e-3
+#: Sustained wheelset amplitude that is instability, m (a stated choice: the
+#: +-3 mm tread range of the nominal conicity, see the module docstring).
+AMPLITUDE_LIMIT = 3e-3
 #: Flange friction of the Nadal limit (dry rail; a choice, see nadal_limit).
 NADAL_FRICTION = 0.3
 #: Length of the sliding mean of Y/Q for flange climb, m (EN 14363 (Y/Q)_2m).
@@ -155,7 +165,7 @@ class HuntingOutcome:
     growth_per_cycle : float.
     n_half_cycles : int.
     frequency : float, Hz (0 if no oscillation was judged).
-    criteria : tuple of str, violated criteria ("flange_to_flange",
+    criteria : tuple of str, violated criteria ("sustained_amplitude", "flange_to_flange",
         "gbt5599_bogie", "en14363_sum_y", "derailment", "flange_climb",
         "lift_beyond_flange", "blew_up").
     events : tuple of str, safety events that are not failures
@@ -286,6 +296,9 @@ class HuntingClassifier:
     flank_share : float
         Share of judged half-cycles with flank contact on each side that
         means flange-to-flange hunting (0.5).
+    amplitude_limit : float, m
+        Sustained wheelset amplitude that is instability (3 mm,
+        :data:`AMPLITUDE_LIMIT`).
     bogie_limit, bogie_peaks : GB/T 5599 side-frame criterion (8 m/s^2, 6).
     sum_y_window : float, m (100); sum_y_alpha : Prud'homme alpha (0.85).
     carbody_ratio, carbody_max_frequency : float, -, Hz
@@ -301,6 +314,7 @@ class HuntingClassifier:
     judge_length: float = 200.0
     flank_angle: float = FLANK_CONTACT_ANGLE
     flank_share: float = 0.5
+    amplitude_limit: float = AMPLITUDE_LIMIT
     bogie_limit: float = BOGIE_ACCELERATION_LIMIT
     bogie_peaks: int = BOGIE_CONSECUTIVE_PEAKS
     sum_y_window: float = SUM_Y_WINDOW
@@ -317,7 +331,7 @@ class HuntingClassifier:
         if self.detector is None:
             object.__setattr__(self, "detector", LimitCycleDetector())
         for name in ("judge_length", "sum_y_window", "carbody_ratio", "carbody_max_frequency",
-                     "lift_event",
+                     "lift_event", "amplitude_limit",
                      "nadal_length", "bogie_limit"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -407,6 +421,8 @@ class HuntingClassifier:
         v = verdicts[worst_j]
         sustained = v.verdict in ("limit_cycle", "growing")
         criteria: list[str] = []
+        if sustained and v.amplitude >= self.amplitude_limit:
+            criteria.append("sustained_amplitude")
         if run.status != "ok":
             criteria.append({"derailed": "derailment", "lift_off": "lift_beyond_flange",
                              "blew_up": "blew_up"}.get(run.status, run.status))

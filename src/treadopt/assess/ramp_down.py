@@ -19,6 +19,9 @@ at which each of three envelopes last exceeds its threshold:
 
 * ``envelope``: half-cycle peaks of the worst wheelset lateral displacement
   above ``amplitude_floor`` (0.5 mm; the limit cycle has died out);
+* ``amplitude_3mm``: the same peaks above 3 mm, the sustained-amplitude
+  criterion of the constant-speed classification
+  (:data:`treadopt.assess.instability.AMPLITUDE_LIMIT`);
 * ``en14363_sum_y``: the 100 m sliding r.m.s. of the track-shift force sum Y
   (0.5-10 Hz; the hunting frequency changes with the speed along the ramp,
   so the fixed band replaces EN 14363's f0 +/- 2 Hz) above half the
@@ -50,6 +53,7 @@ import numpy as np
 
 from treadopt.assess._io import json_safe, write_json_atomic
 from treadopt.assess.hunting import flange_lift_limit, hunting_contact, last_oscillation
+from treadopt.assess.instability import AMPLITUDE_LIMIT
 from treadopt.assess.safety import axle_lateral_force, prudhomme_limit
 from treadopt.assess.signals import butter_bandpass, sliding_mean_distance
 from treadopt.errors import InputError
@@ -116,8 +120,8 @@ def ramp_down_readings(time, speed, lateral_displacement, distance=None, lateral
 
     Returns
     -------
-    dict of name -> RampReading ("envelope", and with forces "en14363_sum_y",
-    "sum_y_2.5kN").
+    dict of name -> RampReading ("envelope", "amplitude_3mm", and with forces
+    "en14363_sum_y", "sum_y_2.5kN").
     """
     t = np.asarray(time, dtype=float)
     v = np.asarray(speed, dtype=float).reshape(-1)
@@ -130,6 +134,9 @@ def ramp_down_readings(time, speed, lateral_displacement, distance=None, lateral
     last, half_period = last_oscillation(t, y, amplitude_floor, ramp_start)
     out = {"envelope": _reading(t, v, last, ramp_start, 4.0 * half_period + 1e-9,
                                 amplitude_floor)}
+    last3, half3 = last_oscillation(t, y, AMPLITUDE_LIMIT, ramp_start)
+    out["amplitude_3mm"] = _reading(t, v, last3, ramp_start, 4.0 * half3 + 1e-9,
+                                    AMPLITUDE_LIMIT)
     if distance is None or lateral_force is None or static_wheel_load is None:
         return out
     d = np.asarray(distance, dtype=float)
@@ -161,9 +168,12 @@ class RampDownResult:
 
     @property
     def critical_speed(self) -> float:
-        """The reading of the constant-speed criterion (sum Y, EN 14363), m/s."""
-        r = self.readings.get("en14363_sum_y") or self.readings.get("envelope")
-        return float("nan") if r is None else r.speed
+        """Where the last instability criterion of the constant-speed classification
+        dies out on the ramp (the lower of the sustained-amplitude and sum-Y
+        readings), m/s."""
+        speeds = [self.readings[k].speed for k in ("amplitude_3mm", "en14363_sum_y")
+                  if k in self.readings and self.readings[k].bound != "above_range"]
+        return min(speeds) if speeds else float("nan")
 
     def to_dict(self) -> dict:
         return json_safe({
