@@ -114,3 +114,20 @@ def user_errors(options: dict[str, str] | None = None):
         where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
         error(f"{where}{exc.strerror or exc}")
         raise typer.Exit(code=EXIT_INPUT) from exc
+
+
+#: The ``--wagon`` option of every simulating command.
+WAGON_HELP = ("Wagon: a built-in name (k2-empty = the paper's empty wagon, k2-loaded = "
+              "loaded to 21 t per axle) or a TOML file of parameter overrides.")
+WagonOption = Annotated[str, typer.Option("--wagon", help=WAGON_HELP)]
+DEFAULT_WAGON = "k2-empty"
+
+
+def wagon_from_option(spec: str):
+    """The wagon of ``--wagon`` (built-in name or TOML file); errors name ``--wagon``."""
+    from treadopt.vehicle.wagons import get_wagon
+
+    try:
+        return get_wagon(spec)
+    except InputError as exc:
+        raise InputError("--wagon", exc.value, exc.valid, exc.detail, unit=exc.unit) from None

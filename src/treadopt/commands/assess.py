@@ -27,12 +27,15 @@ from treadopt.assess.conicity_study import (
 from treadopt.assess.hunting import HuntingResult, critical_speed
 from treadopt.assess.scenarios import PaperScenarios, assess_profile
 from treadopt.commands._common import (
+    DEFAULT_WAGON,
+    WagonOption,
     check_option,
     console,
     default_out,
     out_option,
     print_json,
     user_errors,
+    wagon_from_option,
 )
 from treadopt.errors import InputError
 from treadopt.limits import SPEED_RANGE_TEXT, check_speed_kmh
@@ -136,6 +139,7 @@ def register(app: typer.Typer) -> None:
         speed_kmh: Annotated[float, typer.Option(
             "--speed-kmh", help=f"Speed [km/h], {SPEED_RANGE_TEXT}.")] = 90.0,
         seed: Annotated[int, typer.Option("--seed", help="Irregularity seed.")] = 1,
+        wagon: WagonOption = DEFAULT_WAGON,
         processing: Annotated[
             str, typer.Option("--processing", help="gbt5599 | en14363 | raw.")
         ] = "gbt5599",
@@ -145,13 +149,14 @@ def register(app: typer.Typer) -> None:
         """Assess a wheel/rail pair on the paper's straight and R800 runs (GB/T 5599-2019)."""
         with user_errors():
             sc = PaperScenarios(speed=check_speed_kmh("--speed-kmh", speed_kmh), seed=seed)
+            params = wagon_from_option(wagon)
             check_output_dir(out, "--out")
             with _progress() as bar:
                 tasks = {
                     n: bar.add_task(f"simulating {n}", total=1.0) for n in ("straight", "curve")
                 }
                 result = assess_profile(
-                    wheel, rail, scenarios=sc, processing=processing,
+                    wheel, rail, params, scenarios=sc, processing=processing,
                     progress=lambda name, f: bar.update(tasks[name], completed=f),
                 )  # fmt: skip
             result.save_json(prepare_output_dir(out, "--out") / ASSESSMENT_JSON)
@@ -176,6 +181,7 @@ def register(app: typer.Typer) -> None:
         seed: Annotated[int, typer.Option("--seed", help="(First) irregularity seed.")] = 1,
         seeds: Annotated[int, typer.Option(
             "--seeds", help="Irregularity seeds N of the ensemble (method seeds).")] = 10,
+        wagon: WagonOption = DEFAULT_WAGON,
         kink: Annotated[bool, typer.Option(
             "--kink/--no-kink", help="Add the 15 mm lateral-kink run to the ensemble.")] = True,
         grid_step_kmh: Annotated[float, typer.Option(
@@ -197,11 +203,12 @@ def register(app: typer.Typer) -> None:
             check_option("--workers", workers, 1, None, integer=True)
             _search_settings(speed_min_kmh, speed_max_kmh, tolerance_kmh, excited_length,
                              ideal_length, search, step_kmh)
+            params = wagon_from_option(wagon)
             check_output_dir(out, "--out")
             v0, v1, tol = speed_min_kmh / 3.6, speed_max_kmh / 3.6, tolerance_kmh / 3.6
             if method == "seeds":
-                _ensemble_cmd(wheel, rail, v0, v1, tol, excited_length, ideal_length, seed,
-                              seeds, kink, grid_step_kmh, statistic, workers, as_json, out)
+                _ensemble_cmd(wheel, rail, params, v0, v1, tol, excited_length, ideal_length,
+                              seed, seeds, kink, grid_step_kmh, statistic, workers, as_json, out)
                 return
             if method != "paper":
                 raise InputError("--method", method, "seeds | paper")
@@ -209,7 +216,7 @@ def register(app: typer.Typer) -> None:
                 total = _expected_trials(v0, v1, tol, workers, search, step_kmh / 3.6)
                 task = bar.add_task("hunting runs", total=total)
                 res = critical_speed(
-                    wheel, rail, None, v0, v1, tol, excited_length, ideal_length, seed,
+                    wheel, rail, params, v0, v1, tol, excited_length, ideal_length, seed,
                     max_workers=workers, progress=lambda _t: bar.advance(task),
                     search=search, step=step_kmh / 3.6,
                 )  # fmt: skip
@@ -244,6 +251,7 @@ def register(app: typer.Typer) -> None:
         seed: Annotated[int, typer.Option("--seed")] = 1,
         seeds: Annotated[int, typer.Option(
             "--seeds", help="Irregularity seeds N per tread (seed ensemble).")] = 10,
+        wagon: WagonOption = DEFAULT_WAGON,
         kink: Annotated[bool, typer.Option(
             "--kink/--no-kink", help="Add the 15 mm lateral-kink run to the ensemble.")] = True,
         grid_step_kmh: Annotated[float, typer.Option("--grid-step-kmh")] = 10.0,
@@ -266,10 +274,11 @@ def register(app: typer.Typer) -> None:
             check_option("--seeds", seeds, 1, None, integer=True)
             if method not in ("seeds", "paper"):
                 raise InputError("--method", method, "seeds | paper")
+            params = wagon_from_option(wagon)
             check_output_dir(out, "--out")
             targets = np.linspace(conicity_min, conicity_max, n_treads)
             fn = VehicleCriticalSpeed(
-                None, rail, seed=seed, speed_min=speed_min_kmh / 3.6,
+                params, rail, seed=seed, speed_min=speed_min_kmh / 3.6,
                 speed_max=speed_max_kmh / 3.6, tolerance=tolerance_kmh / 3.6,
                 excited_length=excited_length, ideal_length=ideal_length, search=search,
                 step=step_kmh / 3.6, method=method,
@@ -292,8 +301,8 @@ def register(app: typer.Typer) -> None:
             _print_study(study)
 
 
-def _ensemble_cmd(wheel, rail, v0, v1, tol, excited_length, ideal_length, seed, n_seeds, kink,
-                  grid_step_kmh, statistic, workers, as_json, out) -> None:
+def _ensemble_cmd(wheel, rail, wagon, v0, v1, tol, excited_length, ideal_length, seed,
+                  n_seeds, kink, grid_step_kmh, statistic, workers, as_json, out) -> None:
     """``treadopt hunting --method seeds``: the seed-ensemble critical speed."""
     from treadopt.assess.hunting import VehicleHuntingRun
     from treadopt.assess.hunting_seeds import seed_critical_speed
@@ -305,7 +314,7 @@ def _ensemble_cmd(wheel, rail, v0, v1, tol, excited_length, ideal_length, seed, 
     if statistic not in ("conservative", "median"):
         raise InputError("--statistic", statistic, "conservative | median")
     ensemble = tuple(range(seed, seed + n_seeds)) + (("kink",) if kink else ())
-    run = VehicleHuntingRun(library.get(wheel), library.get(rail),
+    run = VehicleHuntingRun(library.get(wheel), library.get(rail), wagon,
                             excited_length=excited_length, ideal_length=ideal_length, seed=seed)
     with _progress() as bar:
         # estimate: the whole grid plus two bisections inside one grid step

@@ -29,6 +29,7 @@ from treadopt.commands._common import (
     EXIT_NOT_OK,
     EXIT_SIGINT,
     EXIT_SIGTERM,
+    WAGON_HELP,
     check_option,
     console,
     default_out,
@@ -58,7 +59,7 @@ def _cores() -> int:
 
 
 def _config(quick: bool, config_file: Path | None, method: str | None, case: str | None,
-            seed: int | None):
+            seed: int | None, wagon: str | None = None):
     from dataclasses import replace
 
     from treadopt.study import StudyConfig
@@ -75,6 +76,8 @@ def _config(quick: bool, config_file: Path | None, method: str | None, case: str
         changes["cases"] = _CASES[case]
     if seed is not None:
         changes["seed"] = seed
+    if wagon is not None:
+        changes["wagon"] = wagon
     return replace(cfg, **changes) if changes else cfg
 
 
@@ -296,6 +299,8 @@ def register(app: typer.Typer) -> None:
         case: Annotated[str | None, typer.Option(
             "--case", help="Design case: 1, 2 or both.")] = None,
         seed: Annotated[int | None, typer.Option("--seed", help="Optimiser seed.")] = None,
+        wagon: Annotated[str | None, typer.Option(
+            "--wagon", help=WAGON_HELP + " Overrides the study file's wagon.")] = None,
         as_json: Annotated[bool, typer.Option(
             "--json", help="Print summary.json to stdout at the end.")] = False,
     ) -> None:
@@ -304,10 +309,10 @@ def register(app: typer.Typer) -> None:
         from treadopt.study import run_study
         from treadopt.study.pipeline import check_study_inputs
 
-        with user_errors({"scheduler": "--scheduler"}):
+        with user_errors({"scheduler": "--scheduler", "wagon": "--wagon"}):
             n = _cores() if workers is None else workers
             check_option("--workers", n, 1, None, integer=True)
-            cfg = _config(quick, config, method, case, seed)
+            cfg = _config(quick, config, method, case, seed, wagon)
             # every check that needs no computation, before the display starts and before
             # anything is written: profiles, wagon, output folder, --resume, scheduler
             check_study_inputs(cfg, out, resume, "--out")

@@ -11,7 +11,9 @@ from rich.text import Text
 
 from treadopt._atomic import check_output_dir
 from treadopt.commands._common import (
+    DEFAULT_WAGON,
     EXIT_NOT_OK,
+    WagonOption,
     console,
     default_out,
     labelled,
@@ -19,6 +21,7 @@ from treadopt.commands._common import (
     print_json,
     say,
     user_errors,
+    wagon_from_option,
 )
 from treadopt.limits import SPEED_RANGE_TEXT, check_speed_kmh
 
@@ -72,6 +75,7 @@ def register(app: typer.Typer) -> None:
         speed_kmh: Annotated[float, typer.Option(
             "--speed-kmh", help=f"Running speed [km/h], {SPEED_RANGE_TEXT}.")] = 90.0,
         seed: Annotated[int, typer.Option("--seed", help="Seed of the track irregularity.")] = 1,
+        wagon: WagonOption = DEFAULT_WAGON,
         out: _Out = DEFAULT_OUT,
         quick: Annotated[bool, typer.Option("--quick", help="Short lines (smoke test).")] = False,
         hunting: Annotated[bool, typer.Option(
@@ -83,11 +87,12 @@ def register(app: typer.Typer) -> None:
         with user_errors():
             from treadopt.study.compare import compare_profiles
 
+            wagon_from_option(wagon)  # checked before anything is written
             check_output_dir(out, "--out")
             with console.status("comparing", spinner="dots") as status:
                 result = compare_profiles(
                     wheel, out, rail=rail, speed=check_speed_kmh("--speed-kmh", speed_kmh),
-                    seed=seed, quick=quick,
+                    seed=seed, wagon=wagon, quick=quick,
                     hunting=hunting, progress=lambda msg: status.update(Text(msg)))
             if json_out:
                 print_json(result.summary | {"report": str(result.report)})

@@ -12,7 +12,9 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from treadopt._atomic import check_output_dir, prepare_output_dir
 from treadopt.assess._io import json_safe
 from treadopt.commands._common import (
+    DEFAULT_WAGON,
     EXIT_NOT_OK,
+    WagonOption,
     check_option,
     console,
     default_out,
@@ -20,6 +22,7 @@ from treadopt.commands._common import (
     print_json,
     say,
     user_errors,
+    wagon_from_option,
 )
 from treadopt.limits import SPEED_RANGE_TEXT, check_speed_kmh
 
@@ -139,13 +142,13 @@ def register(app: typer.Typer) -> None:
         speed_kmh: Annotated[float | None, typer.Option(
             help=f"speed override [km/h], {SPEED_RANGE_TEXT}")] = None,
         seed: Annotated[int, typer.Option(help="irregularity seed")] = 1,
-        wagon: Annotated[Path | None, typer.Option(help="TOML file of wagon parameters")] = None,
+        wagon: WagonOption = DEFAULT_WAGON,
         creep_law: Annotated[str, typer.Option(help="she | polach | linear")] = "she",
         distance_m: Annotated[float | None, typer.Option(help="record only this distance, m")] = None,
         out: _Out = DEFAULT_OUT,
         json_out: Annotated[bool, typer.Option("--json", help="summary as JSON on stdout")] = False,
     ) -> None:
-        """Simulate the paper's wagon on a named scenario (time histories, plots, summary).
+        """Simulate a wagon (default the paper's) on a named scenario (time histories, plots, summary).
 
         Prints the GB/T 5599-2019 assessment of the run (processed values, limits,
         verdicts) and the raw maxima; exits with status 1 if the run did not end "ok"
@@ -154,7 +157,8 @@ def register(app: typer.Typer) -> None:
         with user_errors():
             from treadopt.profiles import library
             from treadopt.profiles.io import read_profile
-            from treadopt.vehicle import load_wagon, run_scenario
+            from treadopt.study.results import wagon_label
+            from treadopt.vehicle import run_scenario
 
             def profile(name: str, kind: str):
                 if Path(name).is_file():
@@ -165,7 +169,7 @@ def register(app: typer.Typer) -> None:
             if distance_m is not None:
                 check_option("--distance-m", distance_m, 0.0, None, "m", low_open=True)
             check_output_dir(out, "--out")
-            params = load_wagon(wagon) if wagon is not None else None
+            params = wagon_from_option(wagon)
             w, r = profile(wheel, "wheel"), profile(rail, "rail")
             with Progress(TextColumn("simulate " + scenario, markup=False), BarColumn(),
                           TextColumn("{task.percentage:>5.1f} %"), TimeRemainingColumn(),
@@ -183,10 +187,10 @@ def register(app: typer.Typer) -> None:
             result.save_csv(out)
             save_simulation_plots(result, out)
             info = summary(result, scenario)
+            info["load_case"]["wagon"] = wagon_label(wagon)
             if json_out:
                 print_json(info)
             else:
-                _print(info, scenario, "paper wagon (Table 2), empty" if wagon is None
-                       else f"wagon {wagon}")
+                _print(info, scenario, wagon_label(wagon))
         if info["status"] != "ok":  # the run did not end "ok": files written, status 1
             raise typer.Exit(code=EXIT_NOT_OK)

@@ -38,6 +38,9 @@ from treadopt.report.paper_report import (
     ProfileEntry,
     build_report,
 )
+from treadopt.study.results import wagon_label
+from treadopt.vehicle.parameters import WagonParameters
+from treadopt.vehicle.wagons import get_wagon
 
 __all__ = [
     "QUICK_LENGTH_SCALE",
@@ -103,11 +106,13 @@ class ScenarioRunner:
     speed : float, m/s (paper: 25 m/s).
     seed : int, irregularity seed (the same for every profile).
     length_scale : float, track-length scale in (0, 1] (1 = paper Table 1).
+    wagon : WagonParameters or None (the paper's empty wagon).
     """
 
     speed: float = PAPER_SPEED
     seed: int = 1
     length_scale: float = 1.0
+    wagon: WagonParameters | None = None
 
     def line(self, scenario: str):
         """Track line of ``scenario`` (as run)."""
@@ -120,13 +125,13 @@ class ScenarioRunner:
         """Wagon contact data of ``wheel`` on ``rail`` (built once, used by both runs)."""
         from treadopt.vehicle.simulate import wagon_contact
 
-        return wagon_contact(wheel, rail)
+        return wagon_contact(wheel, rail, wagon=self.wagon)
 
     def __call__(self, scenario: str, contact):
         from treadopt.vehicle.scenarios import run_scenario
 
         return run_scenario(scenario, contact=contact, speed=self.speed, seed=self.seed,
-                            length_scale=self.length_scale)
+                            wagon=self.wagon, length_scale=self.length_scale)
 
 
 @dataclass(frozen=True)
@@ -144,11 +149,11 @@ def _finite_or_none(v) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def _default_critical_speed_fn(rail: str, seed: int):
+def _default_critical_speed_fn(rail: str, seed: int, wagon: WagonParameters | None):
     # The study pipeline's critical-speed model (paper §3 method), imported on use.
     from treadopt.study import VehicleCriticalSpeed
 
-    return VehicleCriticalSpeed(rail=rail, seed=seed)
+    return VehicleCriticalSpeed(wagon=wagon, rail=rail, seed=seed)
 
 
 def compare_profiles(
@@ -158,6 +163,7 @@ def compare_profiles(
     rail: str = "CN60",
     speed: float = PAPER_SPEED,
     seed: int = 1,
+    wagon: str | WagonParameters | None = None,
     quick: bool = False,
     hunting: bool = False,
     runner: ScenarioRunner | None = None,
@@ -180,6 +186,9 @@ def compare_profiles(
         Running speed [m/s] (paper: 25 m/s = 90 km/h).
     seed : int
         Seed of the track irregularity sample (same for every profile).
+    wagon : str, WagonParameters or None
+        Built-in wagon name, TOML file of overrides or parameters
+        (:func:`treadopt.vehicle.wagons.get_wagon`); None = "k2-empty".
     quick : bool
         Track lengths scaled by :data:`QUICK_LENGTH_SCALE` (smoke tests).
     hunting : bool
@@ -188,7 +197,7 @@ def compare_profiles(
         The two scenarios; default ``ScenarioRunner(speed, seed, scale)``.
     critical_speed_fn : callable ``fn(wheel) -> HuntingResult``, optional
         Used with ``hunting``; default the study pipeline's
-        ``treadopt.study.VehicleCriticalSpeed(rail=rail, seed=seed)``.
+        ``treadopt.study.VehicleCriticalSpeed(wagon, rail=rail, seed=seed)``.
     progress : callable(str), optional
         Called with a message before each step.
     title : str, optional
@@ -216,12 +225,14 @@ def compare_profiles(
     names = [_file_stem(p.name) for p in profiles]
     if len(set(names)) != len(names):
         raise InputError("wheels", names, "profiles with distinct names")
+    params = get_wagon(wagon)
     if runner is None:
         runner = ScenarioRunner(speed=float(speed), seed=int(seed),
-                                length_scale=QUICK_LENGTH_SCALE if quick else 1.0)
+                                length_scale=QUICK_LENGTH_SCALE if quick else 1.0,
+                                wagon=params)
     critical = None
     if hunting:
-        critical = critical_speed_fn or _default_critical_speed_fn(rail, int(seed))
+        critical = critical_speed_fn or _default_critical_speed_fn(rail, int(seed), params)
     curve_line = runner.line("paper-curve")
     from treadopt.track.alignment import Circular, Transition
 
@@ -269,6 +280,7 @@ def compare_profiles(
         "rail": rail,
         "speed_kmh": float(runner.speed) * 3.6,
         "seed": int(seed),
+        "wagon": wagon_label("(parameters)" if isinstance(wagon, WagonParameters) else wagon),
         "quick": bool(quick),
         "reference": "LM" if "LM" in names else names[0],
         "curve_section_m": None if circle is None else list(circle),

@@ -26,8 +26,8 @@ from treadopt.optimize.problem import (
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
 from treadopt.profiles.io import read_profile
-from treadopt.vehicle.config import load_wagon as load_wagon_file
 from treadopt.vehicle.parameters import WagonParameters
+from treadopt.vehicle.wagons import get_wagon, wagon_names
 
 MIN_STRAIGHT_DURATION = 6.0
 _METHODS = ("mpga", "nsga2")
@@ -220,8 +220,10 @@ class StudyConfig:
     rail : str, default "CN60"
         Rail profile (library name or file; paper: CN60).
     wagon : str or None, default None
-        TOML file of wagon parameter overrides (format of
-        :func:`treadopt.vehicle.config.load_wagon`); None = the paper's
+        A built-in wagon ("k2-empty", "k2-loaded";
+        :mod:`treadopt.vehicle.wagons`) or a TOML file of wagon parameter
+        overrides (format of :func:`treadopt.vehicle.config.load_wagon`;
+        relative to the study file); None = "k2-empty", the paper's empty
         wagon (Table 2).
     speed_kmh : float, default 90
         Running speed of both scenarios [km/h] (paper Table 1).
@@ -309,7 +311,7 @@ class StudyConfig:
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
                 raise InputError(name, getattr(self, name), "a non-empty string")
         if self.wagon is not None and not isinstance(self.wagon, str | os.PathLike):
-            raise InputError("wagon", self.wagon, "a TOML file path or None")
+            raise InputError("wagon", self.wagon, "a built-in wagon name, a TOML file path or None")
         check_speed_kmh("speed_kmh", self.speed_kmh)
         for name in ("irregularity_seed", "seed"):
             check_number(name, getattr(self, name), 0, 2**63 - 1, integer=True)
@@ -453,7 +455,8 @@ class StudyConfig:
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"{path}: invalid TOML ({exc})") from exc
         wagon = data.get("wagon")
-        if isinstance(wagon, str) and not Path(wagon).is_absolute():
+        if (isinstance(wagon, str) and wagon not in wagon_names()
+                and not Path(wagon).is_absolute()):
             data["wagon"] = os.fspath(path.parent / wagon)
         return cls.from_dict(data, base)
 
@@ -485,20 +488,21 @@ def _is_numeric(obj: Any) -> bool:
     return True
 
 
-def load_wagon(path: str | os.PathLike | None) -> WagonParameters:
-    """Wagon parameters of the study: the paper's (Table 2) or a TOML file of
-    overrides (:func:`treadopt.vehicle.config.load_wagon` format).
+def load_wagon(spec: str | os.PathLike | None) -> WagonParameters:
+    """Wagon of the study: a built-in wagon (:mod:`treadopt.vehicle.wagons`) or a
+    TOML file of overrides (:func:`treadopt.vehicle.config.load_wagon` format).
 
     Parameters
     ----------
-    path : path-like or None
-        File; None gives the paper's wagon.
+    spec : str, path-like or None
+        Built-in name ("k2-empty", "k2-loaded") or file; None gives the
+        paper's empty wagon ("k2-empty").
 
     Returns
     -------
     WagonParameters
     """
-    return WagonParameters() if path is None else load_wagon_file(path)
+    return get_wagon(spec)
 
 
 def resolve_profile(spec: str, kind: str, name: str | None = None) -> Profile:

@@ -235,9 +235,18 @@ def load_case(wagon_label: str, total_mass: float, static_wheel_load: float) -> 
             "axle_load_kN": 2.0 * float(static_wheel_load) / 1e3}
 
 
+#: How the built-in wagons are named for the user.
+_WAGON_LABELS = {
+    "k2-empty": "paper wagon (Table 2), empty (k2-empty)",
+    "k2-loaded": "paper wagon loaded to 21 t per axle (k2-loaded)",
+}
+
+
 def wagon_label(wagon: object) -> str:
     """How a run's wagon is named for the user (None = the paper's empty wagon)."""
-    return "paper wagon (Table 2), empty" if wagon is None else f"wagon {wagon}"
+    if wagon is None:
+        return _WAGON_LABELS["k2-empty"]
+    return _WAGON_LABELS.get(str(wagon), f"wagon {wagon}")
 
 
 def finite_or_none(v: Any) -> float | None:

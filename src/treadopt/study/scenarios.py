@@ -104,8 +104,8 @@ def paper_scenarios(config: StudyConfig) -> VehicleScenarios:
     if config.objective_seeds > 1:  # common random numbers: the same N seeds for every design
         options["seeds"] = tuple(range(config.irregularity_seed,
                                        config.irregularity_seed + config.objective_seeds))
-    if config.wagon is not None:
-        options["wagon"] = load_wagon(config.wagon)
+    # by value: "k2-empty", None and a file of no overrides are the same wagon
+    options["wagon"] = load_wagon(config.wagon)
     return VehicleScenarios(options=tuple(options.items()))
 
 
