@@ -269,3 +269,37 @@ def test_ranking_lists_the_best_distinct_feasible_designs():
                                res.ranking_f[:5], rtol=1e-12)
     none = minimize(Constant(0.0, status="failed:derailed"), MPGAConfig(mg=2), seed=3)
     assert none.ranking_f.size == 0
+
+
+def test_initial_designs_are_placed_one_per_population_first():
+    # MPGA(initial=...): design j replaces individual j // N of population j % N; the
+    # first evaluations are the initial populations, so the seeded rows are among them
+    from treadopt.optimize.mpga import MPGA
+
+    p = Counting(benchmark_problem("hartmann3"))
+    cfg = MPGAConfig(max_generations=1, n_populations=4, population_size=5)
+    seeds = np.array([[0.1, 0.2, 0.3], [0.9, 0.8, 0.7], [0.5, 0.5, 0.5]])
+    run = MPGA(p, cfg, seed=1, initial=seeds)
+    run.run()
+    first = np.array(p.rows[: cfg.n_populations * cfg.population_size])
+    levels = 2.0**cfg.precision_bits - 1
+    for j, x in enumerate(seeds):
+        row = first[(j % 4) * 5 + j // 4]  # populations are evaluated in order
+        np.testing.assert_allclose(row, x, atol=0.5 / levels)
+    # the unseeded run draws the same random individuals elsewhere
+    q = Counting(benchmark_problem("hartmann3"))
+    MPGA(q, cfg, seed=1).run()
+    other = np.array(q.rows[:20])
+    assert not np.allclose(other[0], first[0])
+    np.testing.assert_array_equal(other[1:5], first[1:5])
+
+
+def test_initial_designs_outside_the_box_are_refused():
+    from treadopt.optimize.mpga import MPGA
+
+    with pytest.raises(InputError, match="x"):
+        MPGA(benchmark_problem("hartmann3"), MPGAConfig(), seed=0,
+             initial=np.array([[0.5, 1.5, 0.5]]))
+    with pytest.raises(InputError, match="initial"):
+        MPGA(benchmark_problem("hartmann3"), MPGAConfig(n_populations=2, population_size=2),
+             seed=0, initial=np.full((5, 3), 0.5))

@@ -215,3 +215,34 @@ def test_crtbp_shape_and_fair_bits():
     assert pop.shape == (20, 60) and pop.dtype == np.uint8
     # computed: 1200 fair bits, mean 0.5 +- 5 sigma (sigma = 0.0144)
     assert abs(pop.mean() - 0.5) < 5 * 0.5 / np.sqrt(1200)
+
+
+# -- rv2bs (the encoding that seeds initial populations) ----------------------
+
+
+@pytest.mark.parametrize("gray", [True, False])
+def test_rv2bs_inverts_bs2rv(gray):
+    # every level of a 6-bit variable decodes back to itself (bs2rv's scaling,
+    # Chipperfield et al. 1994), and arbitrary values to within half a level
+    lower, upper = np.array([-1.0, 2.0]), np.array([10.0, 3.0])
+    levels = np.arange(64) / 63.0
+    x = lower + np.column_stack([levels, levels[::-1]]) * (upper - lower)
+    chrom = ops.rv2bs(x, lower, upper, 6, gray=gray)
+    assert chrom.shape == (64, 12) and chrom.dtype == np.uint8
+    np.testing.assert_allclose(ops.bs2rv(chrom, lower, upper, 6, gray=gray), x, atol=1e-12)
+    y = np.random.default_rng(0).uniform(lower, upper, size=(50, 2))
+    back = ops.bs2rv(ops.rv2bs(y, lower, upper, 6, gray), lower, upper, 6, gray)
+    assert np.all(np.abs(back - y) <= 0.5 * (upper - lower) / 63 + 1e-12)
+
+
+def test_rv2bs_reproduces_the_guide_worked_example():
+    # GA Toolbox guide, bs2rv worked example (FieldD = [8; -1; 10; 1; 0; 1; 1]): the
+    # printed values encode back to the guide's Gray chromosomes
+    x = [[-0.7843], [9.3961], [1.0706], [5.2980]]
+    np.testing.assert_array_equal(ops.rv2bs(x, [-1.0], [10.0], 8, gray=True),
+                                  bits("00000111", "10001001", "00101000", "11011011"))
+
+
+def test_rv2bs_rejects_values_outside_the_bounds():
+    with pytest.raises(InputError, match=r"x\[0, 1\]"):
+        ops.rv2bs([[0.5, 1.5]], [0.0, 0.0], [1.0, 1.0], 8)

@@ -66,11 +66,32 @@ def test_edge_optimum_gives_the_admissible_band(cones):
     assert band.rule == "admissible"
     assert band.admissible == pytest.approx((study.conicities[0], study.conicities[4]))
     reach = reachable_conicities(design_for(study, 1))
-    lo, hi = band.limits
-    # computed: the band is the admissible span cut to the sampled reachable conicities
-    assert lo == pytest.approx(max(study.conicities[0], reach.min()))
-    assert hi == pytest.approx(min(study.conicities[4], reach.max()))
+    # the band is the admissible span (the case reaches part of it: found 0.056 upwards)
+    assert band.limits == pytest.approx(band.admissible)
+    assert reach.min() < band.limits[1] and reach.max() > band.limits[0]
     assert cfg.conicity_limits == band.limits and "edge" in band.note
+
+
+def test_band_carries_the_sample_treads_inside_it(cones):
+    # the GA seeds (band.py rule 5) are sample treads that hold g1-g3: each builds, and its
+    # conicity lies inside the band; seed_designs spreads k of them over the sample
+    from treadopt.optimize.problem import design_conicity
+
+    study = study_with(cones, [150, 145, 140, 120, 105, 95, 90])
+    cfg, band = case_band(design_for(study, 1), study, 99 * KMH, 0.01)
+    assert band.rule == "admissible" and len(band.seeds) > 5
+    lo, hi = band.limits
+    for x in band.seeds[:5]:
+        assert lo < design_conicity(design_profile(np.array(x), cfg), cfg) < hi
+    picked = band_module.seed_designs(band, 5)
+    assert picked.shape == (5, 3)
+    assert tuple(picked[0]) == band.seeds[0] and tuple(picked[-1]) == band.seeds[-1]
+    assert band.to_json()["sample_treads_in_band"] == len(band.seeds)
+    # too few in the band's sample: the Sobol sequence is continued (its prefix is the
+    # same sample, so the first seed stays)
+    few = band_module.replace(band, seeds=band.seeds[:1])
+    more = band_module.seed_designs(few, 4, cfg, max_points=256)
+    assert len(more) == 4 and tuple(more[0]) == band.seeds[0]
 
 
 def test_unreachable_band_falls_back_to_the_stability_check(cones):

@@ -440,6 +440,16 @@ class MPGA:
     progress : callable, optional
         ``progress(Progress)`` after every generation (may raise
         ``KeyboardInterrupt`` to stop cleanly).
+    initial : numpy.ndarray, optional
+        ``(k, n_var)`` known designs inside the bounds placed into the
+        initial populations (design ``j`` replaces individual ``j // N`` of
+        population ``j % N``, so each population gets its share), the rest
+        random.  At most the ``N * P`` individuals; the encoding rounds each
+        value to the nearest level of its variable.  Seeding a constrained GA
+        with feasible points helps where the feasible set is a small part of
+        the box (Coello Coello, "Theoretical and numerical constraint-handling
+        techniques used with evolutionary algorithms: a survey of the state of
+        the art", Comput. Methods Appl. Mech. Eng. 191 (2002) 1245-1287).
     """
 
     def __init__(
@@ -452,6 +462,7 @@ class MPGA:
         checkpoint: str | os.PathLike | None = None,
         log_csv: str | os.PathLike | None = None,
         progress: ProgressCallback | None = None,
+        initial: np.ndarray | None = None,
     ) -> None:
         if not isinstance(seed, int | np.integer) or isinstance(seed, bool) or seed < 0:
             raise InputError("seed", seed, "integer >= 0")
@@ -467,7 +478,24 @@ class MPGA:
                              "an object with names, lower, upper and evaluate_batch(X)")
         self.names = tuple(problem.names)
         self.lower, self.upper = check_bounds(problem.lower, problem.upper, self.names)
+        self.initial = self._check_initial(initial)
         self._state: _State | None = None
+
+    def _check_initial(self, initial: np.ndarray | None) -> np.ndarray | None:
+        if initial is None:
+            return None
+        x = np.asarray(initial, dtype=float)
+        if x.size == 0:
+            return None
+        cfg = self.config
+        if x.ndim != 2 or x.shape[1] != len(self.names) \
+                or x.shape[0] > cfg.n_populations * cfg.population_size:
+            raise InputError("initial", f"shape {x.shape}",
+                             f"(k, {len(self.names)}) with k <= "
+                             f"{cfg.n_populations * cfg.population_size} (N x P)")
+        # validates the bounds and encodes (bs2rv of it is what gets evaluated)
+        ops.rv2bs(x, self.lower, self.upper, cfg.precision_bits, cfg.gray)
+        return x
 
     @classmethod
     def from_checkpoint(
@@ -556,6 +584,11 @@ class MPGA:
         n_bits = cfg.precision_bits * len(self.names)
         rng = np.random.default_rng(self.seed)
         chrom = np.stack([ops.crtbp(size, n_bits, rng) for _ in range(n_pop)])
+        if self.initial is not None:
+            seeded = ops.rv2bs(self.initial, self.lower, self.upper, cfg.precision_bits,
+                               cfg.gray)
+            for j, row in enumerate(seeded):
+                chrom[j % n_pop, j // n_pop] = row
         pc = cfg.pc_range[0] + (cfg.pc_range[1] - cfg.pc_range[0]) * rng.random(n_pop)
         pm = cfg.pm_range[0] + (cfg.pm_range[1] - cfg.pm_range[0]) * rng.random(n_pop)
         cache = EvaluationCache(enabled=cfg.use_cache)

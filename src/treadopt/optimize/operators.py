@@ -26,6 +26,7 @@ from treadopt.errors import InputError
 __all__ = [
     "crtbp",
     "bs2rv",
+    "rv2bs",
     "gray_to_binary",
     "ranking",
     "n_selected",
@@ -160,6 +161,63 @@ def bs2rv(
     weights = 2.0 ** np.arange(n_bits - 1, -1, -1)
     integer = sub @ weights
     return lower + (upper - lower) * integer / (2.0**n_bits - 1.0)
+
+
+def rv2bs(
+    x: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    bits_per_variable: int,
+    gray: bool = True,
+) -> np.ndarray:
+    """Encode real values as chromosomes, the inverse of :func:`bs2rv`.
+
+    Each value is rounded to the nearest of the ``2**L`` levels of its
+    variable (``I = round((x - lb) / (ub - lb) * (2**L - 1))``), so that
+    ``bs2rv(rv2bs(x))`` is within half a level of ``x``.  Used to place
+    known designs into an initial population.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        ``(n, n_var)`` values inside ``[lower, upper]``.
+    lower, upper : numpy.ndarray
+        ``(n_var,)`` bounds, as for :func:`bs2rv`.
+    bits_per_variable : int
+        Substring length L, 1 ... 52.
+    gray : bool, default True
+        Gray-coded substrings if True (binary ``b`` to Gray ``b XOR (b >> 1)``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n, n_var * bits_per_variable)`` 0/1 array (``uint8``).
+
+    References
+    ----------
+    .. [1] Chipperfield et al., GA Toolbox User's Guide, 1994, ``bs2rv``
+       (the decoding this inverts).
+    """
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    lower = np.atleast_1d(np.asarray(lower, dtype=float))
+    upper = np.atleast_1d(np.asarray(upper, dtype=float))
+    if not 1 <= int(bits_per_variable) <= 52:
+        raise InputError("bits_per_variable", bits_per_variable, "1 ... 52")
+    n_bits = int(bits_per_variable)
+    if x.shape[1:] != lower.shape or upper.shape != lower.shape:
+        raise InputError("x", x.shape, f"(n, {lower.size}) with bounds of shape {lower.shape}")
+    bad = ~np.isfinite(x) | (x < lower) | (x > upper)
+    if bad.any():
+        i, j = np.argwhere(bad)[0]
+        raise InputError(f"x[{i}, {j}]", float(x[i, j]),
+                         f"[{lower[j]!r}, {upper[j]!r}] (the variable's bounds)")
+    levels = 2.0**n_bits - 1.0
+    integer = np.rint((x - lower) / (upper - lower) * levels).astype(np.uint64)
+    if gray:
+        integer = integer ^ (integer >> np.uint64(1))
+    shifts = np.arange(n_bits - 1, -1, -1, dtype=np.uint64)
+    bits = (integer[..., None] >> shifts) & np.uint64(1)
+    return bits.reshape(x.shape[0], -1).astype(np.uint8)
 
 
 def ranking(objv: np.ndarray, selective_pressure: float = 2.0) -> np.ndarray:

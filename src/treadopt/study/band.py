@@ -28,11 +28,11 @@ proxy:
    a. ``"paper"``: best +- ``conicity_band``, when the optimum is interior
       and the case reaches that band (the paper's rule, unchanged);
    b. ``"admissible"``: otherwise the conicities spanned by the run of
-      admissible cones around the chosen cone, intersected with the
-      conicities the case reaches (sampled): any conicity that is stable
-      enough is allowed, and the objective - whose curving terms favour a
-      higher conicity - chooses within it;
-   c. ``"stability-check"``: if that intersection is empty, or no cone is
+      admissible cones around the chosen cone, if the case reaches part of
+      it (sampled): any conicity that is stable enough is allowed, and the
+      objective - whose curving terms favour a higher conicity - chooses
+      within it;
+   c. ``"stability-check"``: if the case reaches none of it, or no cone is
       admissible, no conicity band: g3 is replaced by the requirement it
       stands for, checked directly - every Des1 / Des2 candidate must be
       stable to ``stability_margin x speed`` (:mod:`treadopt.study.selection`).
@@ -41,6 +41,12 @@ proxy:
    then end without a feasible design).
 4. A case that cannot construct any tread with the points of any studied
    cone has nothing to optimise; it is reported as such.
+5. With rules b and c the MPGA's initial populations start from the
+   sample's treads inside the band (up to one per population,
+   :func:`seed_designs`; the rest random): case 2 builds a tread in
+   0.2 % of its box only, and a random start of the paper's size then
+   holds no feasible tread (measured: none in 42 evaluations of the quick
+   study).  The sample costs no simulation (g1-g3 only).
 
 References
 ----------
@@ -63,7 +69,8 @@ from treadopt.errors import ContactError, InfeasibleProfileError
 from treadopt.optimize.problem import ProfileDesignConfig, design_conicity, design_profile
 from treadopt.profiles import library
 
-__all__ = ["RULES", "CaseBand", "reachable_conicities", "admissible_cones", "case_band"]
+__all__ = ["RULES", "CaseBand", "reachable_designs", "reachable_conicities", "admissible_cones",
+           "case_band", "seed_designs"]
 
 RULES = ("paper", "admissible", "stability-check", "no-tread")
 #: Points of the Sobol sample of a case's design box.
@@ -88,6 +95,9 @@ class CaseBand:
     admissible : (min, max) conicity of the admissible run of cones, or None.
     required_speed : float, m/s.
     note : str, the reason in words (summary and report).
+    seeds : tuple of design vectors (m), the sample's treads inside the band
+        (g1-g3 hold), in sample order: the GA's initial populations start
+        from some of them (:func:`seed_designs`).
     """
 
     case: int
@@ -100,6 +110,7 @@ class CaseBand:
     admissible: tuple[float, float] | None
     required_speed: float
     note: str
+    seeds: tuple[tuple[float, ...], ...] = ()
 
     def to_json(self) -> dict:
         return {"case": f"case{self.case}", "rule": self.rule, "limits": list(self.limits),
@@ -107,27 +118,61 @@ class CaseBand:
                 "z1_mm": [v * 1e3 for v in self.z1], "z2_mm": [v * 1e3 for v in self.z2],
                 "reachable": None if self.reachable is None else list(self.reachable),
                 "admissible": None if self.admissible is None else list(self.admissible),
-                "required_speed_kmh": self.required_speed * 3.6, "note": self.note}
+                "required_speed_kmh": self.required_speed * 3.6, "note": self.note,
+                "sample_treads_in_band": len(self.seeds)}
 
 
-def reachable_conicities(design: ProfileDesignConfig, n: int | None = None) -> np.ndarray:
-    """Conicities of the constructible treads of a scrambled Sobol sample of the box.
+def seed_designs(band: CaseBand, k: int, design: ProfileDesignConfig | None = None,
+                 max_points: int | None = None) -> np.ndarray:
+    """Up to ``k`` sample treads inside the band, spread evenly over the sample order.
+
+    The MPGA's initial populations receive them (one per population first):
+    where the feasible set is a small part of the box a random start of the
+    paper's size may hold no feasible tread at all - case 2 with the points
+    of a high-conicity cone builds a tread in 0.2 % of its box (7 of 4096
+    Sobol points, measured), because C must nearly lie on a curve fixed by
+    Z1, Z2.  With fewer than ``k`` treads in the band's own sample and a
+    ``design`` given, the Sobol sequence is continued up to ``max_points``
+    (default 8 x :data:`SAMPLE_POINTS`; its prefix is the band's sample).
+    """
+    seeds = np.asarray(band.seeds, dtype=float)
+    if design is not None and len(seeds) < k:
+        n = 8 * SAMPLE_POINTS if max_points is None else int(max_points)
+        X, lam = reachable_designs(design, n)
+        seeds = X[(lam > band.limits[0]) & (lam < band.limits[1])]
+    if seeds.size == 0 or k < 1:
+        return np.zeros((0, 0))
+    idx = np.unique(np.linspace(0, len(seeds) - 1, min(k, len(seeds))).round().astype(int))
+    return seeds[idx]
+
+
+def reachable_designs(design: ProfileDesignConfig,
+                      n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Constructible treads of a scrambled Sobol sample of the box, with their conicities.
 
     ``n`` points (default :data:`SAMPLE_POINTS`); deterministic (generator
-    seed 0); designs violating g1/g2 or without a contact solution are left out.
+    seed 0); designs violating g1/g2 or without a contact solution are left
+    out.  Returns ``(X, conicity)``: ``(k, n_var)`` design vectors (m) and
+    their equivalent conicities at 3 mm.
     """
     from scipy.stats import qmc
 
     n = SAMPLE_POINTS if n is None else int(n)
     lo, hi = np.asarray(design.lower), np.asarray(design.upper)
     u = qmc.Sobol(lo.size, scramble=True, seed=0).random(n)
-    out = []
+    xs, lam = [], []
     for x in lo + u * (hi - lo):
         try:
-            out.append(design_conicity(design_profile(x, design), design))
+            lam.append(design_conicity(design_profile(x, design), design))
         except (InfeasibleProfileError, ContactError):
             continue
-    return np.asarray(out, dtype=float)
+        xs.append(x)
+    return np.asarray(xs, dtype=float).reshape(-1, lo.size), np.asarray(lam, dtype=float)
+
+
+def reachable_conicities(design: ProfileDesignConfig, n: int | None = None) -> np.ndarray:
+    """Conicities of the constructible treads of the Sobol sample (:func:`reachable_designs`)."""
+    return reachable_designs(design, n)[1]
 
 
 def admissible_cones(study: ConicityStudyResult, required_speed: float) -> np.ndarray:
@@ -177,14 +222,18 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
         rng = None if reach is None or reach.size == 0 else (float(reach.min()),
                                                               float(reach.max()))
         out = replace(cfg, limits=None if rule == "paper" else tuple(limits))
+        seeds: tuple = ()
+        if reach is not None and reach.size:
+            inside = (reach > limits[0]) & (reach < limits[1])
+            seeds = tuple(tuple(map(float, x)) for x in sample_x[inside])
         return out, CaseBand(design.case, rule, tuple(float(v) for v in limits),
                              float(cfg.best_conicity), cfg.z1, cfg.z2, rng, adm,
-                             float(required_speed), note)
+                             float(required_speed), note, seeds)
 
     if band_rule == "paper":
         return band("paper", design, None, None, "the paper's band (band_rule = paper)")
     interior = study is None or study.has_interior_maximum
-    reach = reachable_conicities(design, sample_points)
+    sample_x, reach = reachable_designs(design, sample_points)
     if interior and reach.size and np.any((reach > paper[0]) & (reach < paper[1])):
         return band("paper", design, reach, None,
                     "interior optimum and the case reaches best +- band: the paper's rule")
@@ -207,7 +256,7 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
             cone = library.conical_tread(float(study.slopes[k]))
             z1, z2 = contact_points_3mm(cone, study.rail, design.geometry, study.amplitude)
             cfg = replace(design, z1=z1, z2=z2, best_conicity=float(study.conicities[k]))
-            reach = reachable_conicities(cfg, sample_points)
+            sample_x, reach = reachable_designs(cfg, sample_points)
         if reach.size:
             k_used = k
             break
@@ -227,11 +276,13 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
         if hi_k == lo_k:  # a single admissible cone: the paper's half-width around it
             adm = (adm[0] - conicity_band, adm[1] + conicity_band)
         lim = (max(adm[0], float(reach.min())), min(adm[1], float(reach.max())))
-        if lim[0] < lim[1]:
+        if lim[0] <= lim[1]:
+            # g3 is the admissible span itself: cut to the sampled reach, its edge would
+            # fall on a sample tread and exclude it (g3 is strict, paper Eq. 25)
             return band("admissible", cfg, reach, adm,
                         f"{why}: {switched}g3 = conicities of the cones stable to "
-                        f"{required_speed * 3.6:.0f} km/h ({adm[0]:.3f}-{adm[1]:.3f}) that "
-                        f"the case reaches ({lim[0]:.3f}-{lim[1]:.3f})", lim)
+                        f"{required_speed * 3.6:.0f} km/h ({adm[0]:.3f}-{adm[1]:.3f}); the "
+                        f"case reaches {lim[0]:.3f}-{lim[1]:.3f} of it (sampled)", adm)
         note = (f"{why}: {switched}the case reaches {reach.min():.3f}-{reach.max():.3f}, "
                 f"outside the admissible {adm[0]:.3f}-{adm[1]:.3f}")
     elif not ok.any():

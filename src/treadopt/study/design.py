@@ -128,8 +128,10 @@ class _BestTracker:
 
 
 def _run_mpga(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga_dir: Path,
-              backend: Backend, resume: bool, report: ProgressFn) -> CaseOutcome:
-    """MPGA of one case; ``resume``: continue its checkpoint (checked by the caller)."""
+              backend: Backend, resume: bool, report: ProgressFn,
+              initial: np.ndarray | None = None) -> CaseOutcome:
+    """MPGA of one case; ``resume``: continue its checkpoint (checked by the caller);
+    ``initial``: designs placed into the initial populations (a fresh start only)."""
     stage = f"optimise {case_dir(case)}"
     checkpoint = ga_dir / "checkpoint.pkl"
     log_csv = ga_dir / "generations.csv"
@@ -147,7 +149,7 @@ def _run_mpga(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga_
         for stale in (checkpoint, log_csv, ga_dir / "result.json"):
             stale.unlink(missing_ok=True)
         run = MPGA(problem, config.mpga, seed=seed, backend=backend, checkpoint=checkpoint,
-                   log_csv=log_csv, progress=progress)
+                   log_csv=log_csv, progress=progress, initial=initial)
     res: MPGAResult = run.run()
     if res.stop_reason == "interrupted":
         raise KeyboardInterrupt(f"{stage} interrupted after generation {res.generations}")

@@ -23,7 +23,7 @@ from treadopt.optimize.problem import (
     ProfileDesignProblem,
 )
 from treadopt.profiles.io import write_csv
-from treadopt.study.band import CaseBand, case_band
+from treadopt.study.band import CaseBand, case_band, seed_designs
 from treadopt.study.config import StudyConfig, load_wagon, resolve_profile
 from treadopt.study.conicity import _conicity_stage
 from treadopt.study.design import (
@@ -283,8 +283,14 @@ def run_study(
         ga_dir.mkdir(parents=True, exist_ok=True)
         problem = ProfileDesignProblem(design)
         cont = _check_resume(ga_dir, _ga_key(design, config, case), resume)
-        run = _run_mpga if config.method == "mpga" else _run_nsga2
-        outcomes[case] = run(problem, config, case, ga_dir, backend, cont, report)
+        if config.method == "mpga":
+            # feasible starting points where g3 is not the paper's band (band.py rule 5)
+            initial = (seed_designs(bands[case], config.mpga.n_populations, design)
+                       if bands[case].rule in ("admissible", "stability-check") else None)
+            outcomes[case] = _run_mpga(problem, config, case, ga_dir, backend, cont, report,
+                                       initial)
+        else:
+            outcomes[case] = _run_nsga2(problem, config, case, ga_dir, backend, cont, report)
         write_json(ga_dir / "result.json", outcomes[case].to_json())
         timings[f"{case_dir(case)}_s"] = time.perf_counter() - t0
 
