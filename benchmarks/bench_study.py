@@ -7,9 +7,9 @@
    ideal track) at 90 km/h (a trial that runs to the end; an unstable one
    that derails stops early and costs less).
 3. The projected full paper run on this machine: per case 100 + 90 gen
-   evaluations (handbook optimization.md §2; gen 60-75, the paper stops at
-   66 and 74), minus the cache-hit share, divided over the cores; plus the
-   13-tread conicity study and the final LM/Des1/Des2 evaluation.
+   evaluations (textbook MPGA loop, docs/mpga.md section 3; gen 60-75, the
+   paper stops at 66 and 74), minus the cache-hit share, divided over the
+   cores; plus the 13-tread conicity study and the final LM/Des1/Des2 evaluation.
 4. ``treadopt optimize --quick`` end to end (subprocess), its wall time and
    its cache-hit and feasible shares.
 
@@ -129,7 +129,8 @@ def main() -> None:
     print(f"projection of the full paper run ({cores} cores; every evaluation simulated, "
           "i.e. an upper bound: g1-g3-inferior designs cost only the geometry):")
     print(f"  conicity study {t_study / 3600:.2f} h, final evaluation {t_final / 60:.1f} min")
-    shares = [("handbook 30 %", 0.30), ("handbook 46 %", 0.46)]
+    # repeat shares measured on benchmark functions (docs/mpga.md section 5)
+    shares = [("Hartmann-3 30 %", 0.30), ("textbook 2-D 46 %", 0.46)]
     if hits_quick is not None:
         shares.insert(0, (f"quick run {hits_quick:.0%}", hits_quick))
     for gen in (60, 66, 74, 75):

@@ -47,18 +47,6 @@ PATTERNS = (
 #: Files being edited elsewhere that still carry such citations; to be swept
 #: (then removed from here).  Paths relative to the repository root.
 PENDING = frozenset({
-    "benchmarks/bench_study.py",
-    "src/treadopt/assess/assessment.py",
-    "src/treadopt/assess/conicity_study.py",
-    "src/treadopt/assess/hunting.py",
-    "src/treadopt/assess/objective.py",
-    "src/treadopt/assess/ride.py",
-    "src/treadopt/assess/safety.py",
-    "src/treadopt/assess/signals.py",
-    "src/treadopt/assess/stability.py",
-    "src/treadopt/assess/wear_index.py",
-    "src/treadopt/optimize/mpga.py",
-    "src/treadopt/study/compare.py",
     "tests/assess/test_assess_objective.py",
     "tests/assess/test_assess_ride.py",
     "tests/assess/test_assess_safety.py",

@@ -5,8 +5,14 @@ value, limit, unit and verdict, plus the paper's objective.
 
 References
 ----------
-.. [1] GB/T 5599-2019 (dynamics.md section 2); UIC 518 / EN 14363
-   (dynamics.md section 2.5); the paper sections 2.2, 5.3, 5.4.
+.. [1] GB/T 5599-2019, Specification for dynamic performance assessment and
+   testing verification of rolling stock (ride index, Q/P, dP/P, H, bogie
+   stability).
+.. [2] UIC 518 (2009), Testing and approval of railway vehicles from the
+   point of view of their dynamic behaviour; EN 14363:2016 (signal
+   processing, track-shift force).
+.. [3] "Wheel Profile Optimization of Speed-up Freight Train Based on
+   Multi-population Genetic Algorithm", sections 2.2, 5.3, 5.4.
 """
 
 from __future__ import annotations
@@ -57,7 +63,8 @@ __all__ = [
     "objective_criteria",
 ]
 
-#: The paper's wagon: 17 500 + 2 (2 x 373.5 + 373.5 + 2 x 1154) kg (dynamics.md section 2.2).
+#: The paper's wagon, kg: car body 17 500 plus per bogie two side frames (373.5),
+#: a bolster (373.5) and two wheelsets (1154), the paper's Table 2.
 PAPER_WAGON_MASS = 17500.0 + 2 * (2 * 373.5 + 373.5 + 2 * 1154.0)
 #: Its static axle load, N (59.74 kN).
 PAPER_AXLE_LOAD = static_axle_load(PAPER_WAGON_MASS, 4)

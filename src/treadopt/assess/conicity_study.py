@@ -24,7 +24,8 @@ References
 ----------
 .. [1] The paper, section 3 (13 conical treads, 0.032-0.16, best 0.107) and
    section 2.1 (Z1, Z2 from the best conical tread).
-.. [2] EN 15302:2008+A1:2010, equivalent conicity (handbook geometry.md 6).
+.. [2] EN 15302:2008+A1:2010, Railway applications - Method for determining
+   the equivalent conicity, Annex B (integration); docs/conicity.md.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Nonlinear critical hunting speed.
 
-The paper's method (section 3; handbook dynamics.md section 5.1 item 4): run
+The paper's method (section 3; Polach 2006, perturbed-then-ideal track): run
 the vehicle at a trial speed over a length of excited track (800 m in the
 paper), then over ideal straight track.  The speed is stable if the wheelset
 lateral motion decays on the ideal track and unstable if an oscillation of
@@ -442,7 +442,7 @@ def find_critical_speed(
 
     References
     ----------
-    .. [1] The paper section 3; dynamics.md section 5.1 item 4.
+    .. [1] The paper section 3; Polach 2006 (perturbed-then-ideal track).
     """
     if not 0 < speed_min < speed_max or not np.isfinite(speed_max):
         raise InputError("speed_min, speed_max", (speed_min, speed_max), "0 < min < max, m/s")
@@ -520,7 +520,7 @@ def ramp_down_critical_speed(
     lateral_displacement: np.ndarray,
     amplitude_floor: float = 0.5e-3,
 ) -> HuntingResult:
-    """Nonlinear critical speed from a ramp-down run (dynamics.md 5.1 item 3).
+    """Nonlinear critical speed from a ramp-down run (Polach 2006, ramp method).
 
     The vehicle starts on a limit cycle at high speed and slows down slowly
     (0.1-0.5 m/s^2).  The critical speed is the speed at the last
@@ -542,7 +542,8 @@ def ramp_down_critical_speed(
 
     References
     ----------
-    .. [1] Polach 2006 (ramp method); dynamics.md section 5.1 item 3.
+    .. [1] O. Polach, Proc. IMechE F 220 (2006) 13-27 (ramp method);
+       docs/critical-speed.md section 5.
     """
     t = check_signal(time, "time")
     v = check_signal(speed, "speed")
@@ -655,7 +656,7 @@ class VehicleHuntingRun:
 
     References
     ----------
-    .. [1] The paper section 3; dynamics.md section 5.1 item 4.
+    .. [1] The paper section 3; Polach 2006 (perturbed-then-ideal track).
     .. [2] EN 15313:2016 (flange height Sh).
     """
 

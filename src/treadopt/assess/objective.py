@@ -10,8 +10,9 @@ force in the curve, N.  Weights 0.25, 0.15, 0.2, 0.2, 0.2.
 References
 ----------
 .. [1] The paper, section 2.2, Eqs. (20)-(21); normalisers from the limits of
-   UIC 518 (5 m/s^2) and GB/T 5599-2019 (3.5, 0.65, 15 + P0/3 = 34.9 kN),
-   dynamics.md section 2.6.
+   UIC 518 (5 m/s^2, as the paper quotes it, section 5.3) and GB/T 5599-2019
+   (W 3.5 "excellent", dP/P 0.65, H = 15 kN + P0/3 = 34.9 kN for the paper's
+   wagon, computed from its Table 2 masses).
 """
 
 from __future__ import annotations

@@ -41,16 +41,16 @@ __all__ = [
     "ride_index_from_result",
 ]
 
-#: 3.57 = 0.896 * 100**0.3: Sperling's constant with A in m/s^2 (dynamics.md section 2.1).
+#: 3.57 = 0.896 * 100**0.3: Sperling's constant 0.896 (A in cm/s^2) with A in m/s^2.
 SPERLING_CONSTANT = 3.57
 
 _BAND_HZ = (0.5, 40.0)
 
-#: Freight-wagon grades (upper bounds of W). 3.5 "excellent" is stated in the
-#: paper (verified); 4.0 "good" and 4.25 "acceptable" are unverified
-#: (dynamics.md section 2.1).
+#: Freight-wagon grades (upper bounds of W) of GB/T 5599-2019. 3.5 "excellent"
+#: is also stated in the paper; 4.0 "good" and 4.25 "acceptable" are not
+#: checked against the standard's text.
 RIDE_GRADES_FREIGHT = (("excellent", 3.5), ("good", 4.0), ("acceptable", 4.25))
-#: Passenger grades (unverified, dynamics.md section 2.1).
+#: Passenger grades of GB/T 5599-2019 (not checked against the standard's text).
 RIDE_GRADES_PASSENGER = (("excellent", 2.5), ("good", 2.75), ("acceptable", 3.0))
 
 
@@ -81,7 +81,7 @@ def sperling_weighting(frequency_hz: np.ndarray, direction: str) -> np.ndarray:
 
     References
     ----------
-    .. [1] GB/T 5599-2019, Table of F(f) (handbook dynamics.md section 2.1).
+    .. [1] GB/T 5599-2019, weighting F(f) of the ride index.
     """
     _check_direction(direction)
     f = np.asarray(frequency_hz, dtype=float)
@@ -147,10 +147,11 @@ def ride_index_detail(
     window : "boxcar" (default) or "hann".  The spectrum is scaled to
         single-sided amplitudes, ``A = 2 |X_k| / sum(w)``, so a sinusoid on
         an FFT bin gets its true amplitude.  With the boxcar window that line
-        is the only one (reference values of dynamics.md section 7 row 9 are
-        met exactly); the Hann window leaks half the amplitude into each
-        neighbouring line, and because W sums A^3 this raises W of a pure
-        tone by (1 + 2/8)^(1/10) = 1.0226 (computed).
+        is the only one (the hand-computed single-tone values of
+        ``tests/assess/test_assess_ride.py`` are met exactly); the Hann
+        window leaks half the amplitude into each neighbouring line, and
+        because W sums A^3 this raises W of a pure tone by
+        (1 + 2/8)^(1/10) = 1.0226 (computed).
     statistic : "max" (default, conservative; as the public GB/T 5599
         post-processor) or "mean" over the windows.
 
@@ -233,7 +234,7 @@ def ride_index(
 
     References
     ----------
-    .. [1] GB/T 5599-2019 (handbook dynamics.md section 2.1); the paper,
+    .. [1] GB/T 5599-2019, ride index; the paper,
        section 5.3, W = 3.57 (A^3 F(f)/f)^(1/10) and W_tot.
     """
     return ride_index_detail(
@@ -252,7 +253,8 @@ def ride_grade(w: float, vehicle: str = "freight") -> str:
 
     References
     ----------
-    .. [1] GB/T 5599-2019 grading (handbook dynamics.md section 2.1).
+    .. [1] GB/T 5599-2019 grading (freight 3.5 also in the paper, section
+       5.3; the other bounds not checked against the standard's text).
     """
     grades = {"freight": RIDE_GRADES_FREIGHT, "passenger": RIDE_GRADES_PASSENGER}
     if vehicle not in grades:

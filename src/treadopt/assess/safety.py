@@ -16,10 +16,13 @@ contributions add.
 References
 ----------
 .. [1] GB/T 5599-2019, Specification for dynamic performance assessment and
-   testing verification of rolling stock (limits; handbook dynamics.md
-   section 2.2).
-.. [2] EN 14363:2016 / UIC 518 (2009): processing of Y/Q and sum Y
-   (dynamics.md section 2.5).
+   testing verification of rolling stock (limits; the standard's text was
+   not available: values as the paper states them or as read by a public
+   GB/T 5599-2019 post-processor, ``analyze_gbt5599.py``, repository not
+   identified).
+.. [2] EN 14363:2016 / UIC 518 (2009): processing of Y/Q and sum Y (as
+   quoted by the GENSYS course "Acceptance test according to UIC 518 and
+   EN 14363").
 """
 
 from __future__ import annotations
@@ -52,7 +55,8 @@ __all__ = [
     "axle_lateral_force_from_result",
 ]
 
-#: Standard gravity used for static loads, m/s^2 (dynamics.md section 2.2 uses 9.81).
+#: Gravity used for static loads, m/s^2 (rounded; our choice, which gives the
+#: paper's wagon P0 = 59.74 kN).
 GRAVITY = 9.81
 
 
@@ -67,7 +71,7 @@ def static_axle_load(total_mass: float, n_axles: int = 4, gravity: float = GRAVI
 
     References
     ----------
-    .. [1] dynamics.md section 2.2: the paper's wagon, 24 357 kg, gives
+    .. [1] Computed: the paper's wagon, 24 357 kg (its Table 2), gives
        P0 = 59.74 kN per axle.
     """
     if not total_mass > 0:
@@ -124,7 +128,7 @@ def wheel_unloading_ratio(vertical_force: np.ndarray, static_load: np.ndarray) -
     References
     ----------
     .. [1] GB/T 5599-2019, 轮重减载率 dP/P with P the mean static wheel load of
-       the axle (the paper section 5.4; dynamics.md section 2.2).
+       the axle (the paper section 5.4).
     """
     p = check_signal(vertical_force, "vertical_force", min_samples=1)
     p0 = np.asarray(static_load, dtype=float)
@@ -170,8 +174,8 @@ def derailment_coefficient_limit(curve_radius: float = np.inf) -> float:
 
     References
     ----------
-    .. [1] GB/T 5599-2019 (dynamics.md section 2.2; one source plus textbook
-       memory).
+    .. [1] GB/T 5599-2019, derailment coefficient limits (single source: the
+       public post-processor named in the module references).
     """
     r = abs(float(curve_radius))
     if r > 400.0:
@@ -210,8 +214,9 @@ def axle_lateral_force_limit(axle_load: float) -> float:
 
     References
     ----------
-    .. [1] GB/T 5599-2019 (dynamics.md section 2.2): the paper's wagon,
-       P0 = 59.74 kN, gives 34.91 kN (the paper's normaliser 35 kN).
+    .. [1] GB/T 5599-2019, axle lateral force limit (single source: the
+       public post-processor named in the module references); the paper's
+       wagon, P0 = 59.74 kN, gives 34.91 kN (the paper's normaliser 35 kN).
     """
     if not axle_load > 0 or not np.isfinite(axle_load):
         raise InputError("axle_load", axle_load, "finite and > 0 N")
@@ -228,7 +233,8 @@ def prudhomme_limit(axle_load: float, alpha: float = 0.85) -> float:
 
     References
     ----------
-    .. [1] UIC 518 / EN 14363 (dynamics.md section 2.5, unverified): the
+    .. [1] UIC 518 / EN 14363, track-shift force limit after Prud'homme
+       (form and alpha not checked against the standards' text): the
        paper's wagon gives 0.85 (10 + 59.74/3) = 25.43 kN.
     """
     if not axle_load > 0 or not np.isfinite(axle_load):

@@ -198,7 +198,7 @@ def block_mean_distance(x: np.ndarray, distance: np.ndarray, step_m: float) -> n
     """Means of ``x`` over consecutive, non-overlapping distance blocks.
 
     This is our reading of the "2 m spatial grid" of the GB/T 5599-2019
-    post-processing (dynamics.md section 2.2): the signal is averaged over
+    post-processing: the signal is averaged over
     each ``step_m`` of track; a trailing partial block is dropped.
 
     Parameters
@@ -213,8 +213,9 @@ def block_mean_distance(x: np.ndarray, distance: np.ndarray, step_m: float) -> n
 
     References
     ----------
-    .. [1] GB/T 5599-2019 (post-processing as described in the handbook,
-       dynamics.md section 2.2; the standard text itself was not available).
+    .. [1] GB/T 5599-2019 (post-processing as done by a public post-processor,
+       ``analyze_gbt5599.py``, repository not identified; the standard text
+       itself was not available).
     """
     arr = check_signal(x, "x")
     d = _check_distance(distance, arr.shape[0])
@@ -329,7 +330,7 @@ class SignalProcessing:
 RAW = SignalProcessing("raw")
 #: EN 14363 / UIC 518: 20 Hz low-pass, 2 m sliding mean, 99.85 % percentile.
 EN14363 = SignalProcessing("en14363", lowpass_hz=20.0, window_m=2.0, percentile=99.85)
-#: GB/T 5599-2019 as read in dynamics.md section 2.2: 2 m grid, 99.85 %.
+#: GB/T 5599-2019 as a public post-processor applies it: 2 m grid, 99.85 %.
 GBT5599 = SignalProcessing("gbt5599", window_m=2.0, window_mode="block", percentile=99.85)
 
 _PRESETS = {p.name: p for p in (RAW, EN14363, GBT5599)}

@@ -6,7 +6,8 @@ References
    acceleration over the test section, limit 5 m/s^2.
 .. [2] GB/T 5599-2019: bogie lateral stability of freight wagons, side-frame
    lateral acceleration band-passed 0.5-10 Hz, unstable when its peaks reach
-   8 m/s^2 six or more consecutive times (dynamics.md section 2.4).
+   8 m/s^2 six or more consecutive times (8 m/s^2 as the paper applies it,
+   section 5.3; the standard's freight value itself was not read).
 """
 
 from __future__ import annotations
@@ -145,7 +146,7 @@ def bogie_lateral_stability(
     References
     ----------
     .. [1] GB/T 5599-2019, freight bogie lateral stability (the paper section
-       5.3 applies it to the side frames; dynamics.md section 2.4).
+       5.3 applies it to the side frames).
     """
     fs = check_sample_rate(sample_rate_hz)
     a = check_signal(acceleration, "acceleration")

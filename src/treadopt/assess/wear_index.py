@@ -12,7 +12,7 @@ References
 .. [2] R. Lewis, R. S. Dwyer-Joyce, "Wear mechanisms and transitions in
    railway wheel steels", Proc. IMechE Part J 218 (2004) 467-478; USFD wear
    function as used by Braghin et al., Wear 261 (2006) 1253-1264
-   (dynamics.md section 3.6; coefficients unverified there).
+   (coefficients as quoted there, not checked against the 2004 paper).
 """
 
 from __future__ import annotations

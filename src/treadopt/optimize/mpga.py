@@ -1,7 +1,7 @@
 """Multi-population genetic algorithm (MPGA) of the paper and the textbook.
 
 The loop is the Chinese-textbook MPGA built on the Sheffield GA Toolbox
-(optimization.md §2), for minimisation:
+([2], [3]; docs/mpga.md section 3), for minimisation:
 
 1. N populations of P Gray-coded chromosomes (Pr bits per variable, decoded
    linearly with both bounds included); Pc ~ U(pc_range) and
@@ -22,7 +22,7 @@ The loop is the Chinese-textbook MPGA built on the Sheffield GA Toolbox
 Two documented textbook behaviours are options (:class:`MPGAConfig`):
 ``reinsertion = "textbook"`` reproduces the textbook's call of ``reins`` with
 the raw maximisation objective, which overwrites the *best* parents
-(optimization.md §1.8); ``stop_rule = "textbook"`` reproduces
+([3]; docs/mpga.md section 3); ``stop_rule = "textbook"`` reproduces
 ``while gen0 <= MAXGEN``, which stops after MG + 1 stagnant generations.
 
 Infeasible or failed individuals (status other than ``"ok"``) get the finite
@@ -788,7 +788,8 @@ def minimize(
 
     References
     ----------
-    .. [1] Paper §4, Table 3; optimization.md §2 (textbook MPGA loop).
+    .. [1] Paper §4, Table 3; MATLAB 智能算法30个案例分析, "多种群遗传算法的函数优化"
+       (MPGA.m, the textbook loop); docs/mpga.md section 3.
     """
     return MPGA(problem, config, seed=seed, backend=backend, checkpoint=checkpoint,
                 log_csv=log_csv, progress=progress).run()

@@ -13,7 +13,7 @@ the nonlinear critical hunting speed, writes the run-folder layout of
 References
 ----------
 .. [1] "Wheel Profile Optimization of Speed-up Freight Train Based on
-   Multi-population Genetic Algorithm" (shared/paper), §2.2 Table 1, §3, §5.
+   Multi-population Genetic Algorithm", §2.2 Table 1, §3, §5.
 """
 
 from __future__ import annotations
