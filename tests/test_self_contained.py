@@ -46,14 +46,7 @@ PATTERNS = (
 
 #: Files being edited elsewhere that still carry such citations; to be swept
 #: (then removed from here).  Paths relative to the repository root.
-PENDING = frozenset({
-    "tests/assess/test_assess_objective.py",
-    "tests/assess/test_assess_ride.py",
-    "tests/assess/test_assess_safety.py",
-    "tests/assess/test_assess_signals.py",
-    "tests/assess/test_assess_stability.py",
-    "tests/study/test_pipeline.py",
-})
+PENDING: frozenset[str] = frozenset()
 
 
 def citation_hits(text: str) -> list[tuple[int, str]]:

@@ -48,7 +48,7 @@ def test_weighted_objective_hand_computed():
 def test_paper_objective_from_synthetic_runs(result_factory):
     straight, curve = _scenarios(result_factory)
     obj = paper_objective(straight, curve)
-    # computed: f1 = 3/sqrt(2); f2 = lateral W of 1 m/s^2 at 1 Hz (dynamics.md 7 row 9: 3.4912);
+    # computed: f1 = 3/sqrt(2); f2 = lateral W of 1 m/s^2 at 1 Hz (3.57 * 0.8**0.1 = 3.4912);
     # f3 = 18/36; f4 = 0.3 (inner wheel at 0.7 P0); f5 = |-6 - 18| = 24 kN
     assert obj.f1 == pytest.approx(3 / np.sqrt(2), rel=1e-6)
     assert obj.f2 == pytest.approx(3.4912, rel=0.01)
@@ -80,7 +80,8 @@ def test_assessment_table_and_json(result_factory, tmp_path):
     curve.channels["creep_force_x"][:, 0, 1] = -2e3
     curve.channels["creepage_x"][:, 0, 1] = 1e-3
     a = assess(straight, curve, title="synthetic")
-    # limits: dynamics.md 7 row 11 (34.91 kN, 0.8 in R800, 0.65); UIC 518 5 m/s^2
+    # limits: GB/T 5599-2019 (15 kN + P0/3 = 34.91 kN for P0 = 59.74 kN, computed;
+    # Q/P 0.8 for R > 400 m; dP/P 0.65); UIC 518 5 m/s^2 as the paper quotes it
     assert a["curve.axle_lateral_force"].limit == pytest.approx(34.91e3, abs=5)
     assert a["curve.derailment_coefficient"].limit == 0.8
     assert a["curve.wheel_unloading_ratio"].limit == 0.65

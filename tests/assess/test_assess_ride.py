@@ -20,7 +20,8 @@ def _tone(amp, f, duration=30.0, phase=0.3):
     return amp * np.sin(2 * np.pi * f * t + phase)
 
 
-# dynamics.md section 7 row 9: single sinusoids on an FFT bin (5 s window, 0.2 Hz bins)
+# computed from the GB/T 5599-2019 formula W = 3.57 (A^3 F(f)/f)^(1/10) for single
+# sinusoids on an FFT bin (5 s window, 0.2 Hz bins), e.g. 3.57 * 0.325**0.1 = 3.1905
 REFERENCE = [
     ("vertical", 1.0, 1.0, 3.1905),
     ("vertical", 0.5, 2.0, 2.7775),
@@ -45,9 +46,9 @@ def test_hann_window_leakage_factor(direction, amp, f, expected):
 
 
 def test_weighting_continuity_and_band():
-    # jumps at the break points, computed from the table of dynamics.md 2.1: vertical
-    # 1.6 % at 5.9 Hz and 0 at 20 Hz; lateral 4.4 % at 5.4 Hz and 4.0 % at 26 Hz (the
-    # handbook's "about 2 %" holds for the vertical weighting only)
+    # jumps at the break points, computed from the GB/T 5599-2019 weighting F(f):
+    # vertical 1.6 % at 5.9 Hz and 0 at 20 Hz; lateral 4.4 % at 5.4 Hz and 4.0 % at
+    # 26 Hz (the lateral weighting is less continuous than the vertical one)
     jumps = {("vertical", 5.9): 0.0157, ("vertical", 20.0): 0.0,
              ("lateral", 5.4): -0.0445, ("lateral", 26.0): 0.04}  # fmt: skip
     for (direction, fb), jump in jumps.items():
@@ -55,7 +56,7 @@ def test_weighting_continuity_and_band():
         assert hi / lo - 1.0 == pytest.approx(jump, abs=1e-3)
     # outside 0.5-40 Hz the weighting is zero (band of GB/T 5599-2019)
     assert np.all(sperling_weighting(np.array([0.2, 45.0]), "lateral") == 0.0)
-    # handbook table: vertical 0.325 f^2 at 2 Hz = 1.3; lateral 650/f^2 at 10 Hz = 6.5
+    # GB/T 5599-2019 F(f): vertical 0.325 f^2 at 2 Hz = 1.3; lateral 650/f^2 at 10 Hz = 6.5
     assert sperling_weighting(np.array([2.0]), "vertical")[0] == pytest.approx(1.3)
     assert sperling_weighting(np.array([10.0]), "lateral")[0] == pytest.approx(6.5)
 
@@ -89,7 +90,7 @@ def test_errors():
 
 
 def test_grades():
-    # dynamics.md 2.1: freight 3.5 / 4.0 / 4.25
+    # GB/T 5599-2019 freight grades 3.5 / 4.0 / 4.25 (3.5 also in the paper, section 5.3)
     assert ride_grade(3.2) == "excellent"
     assert ride_grade(3.9) == "good"
     assert ride_grade(4.2) == "acceptable"
@@ -102,5 +103,5 @@ def test_from_result_worst_point(result_factory):
     t = r.time
     r.channels["carbody_lateral_acceleration"][:, 0] = 0.5 * np.sin(2 * np.pi * 2 * t)
     r.channels["carbody_lateral_acceleration"][:, 1] = 1.0 * np.sin(2 * np.pi * 10 * t)
-    # dynamics.md 7 row 9: the worst point is the 1 m/s^2 at 10 Hz one, 3.4195
+    # computed: the worst point is the 1 m/s^2 at 10 Hz one, 3.57 * (650/1000)**0.1 = 3.4195
     assert ride_index_from_result(r, "lateral") == pytest.approx(3.4195, rel=0.01)

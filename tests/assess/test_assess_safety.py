@@ -9,12 +9,13 @@ from treadopt.errors import InputError
 
 
 def test_paper_wagon_limits():
-    # dynamics.md section 2.2 and section 7 row 11
+    # computed: the paper's Table 2 masses; GB/T 5599-2019 H = 15 kN + P0/3 and
+    # Prud'homme 0.85 (10 kN + P0/3) with g = 9.81 m/s^2
     assert PAPER_WAGON_MASS == pytest.approx(24357.0)
     assert PAPER_AXLE_LOAD / 1e3 == pytest.approx(59.74, abs=0.005)
     assert safety.axle_lateral_force_limit(PAPER_AXLE_LOAD) / 1e3 == pytest.approx(34.91, abs=0.005)
     assert safety.prudhomme_limit(PAPER_AXLE_LOAD) / 1e3 == pytest.approx(25.43, abs=0.005)
-    # loaded wagons (section 7 row 11): 206 kN -> 83.7 / 66.9 kN; 245 kN -> 96.7 / 77.9 kN
+    # loaded wagons (computed, same formulas): 206 kN -> 83.7 / 66.9 kN; 245 kN -> 96.7 / 77.9 kN
     assert safety.axle_lateral_force_limit(206e3) / 1e3 == pytest.approx(83.7, abs=0.05)
     assert safety.prudhomme_limit(206e3) / 1e3 == pytest.approx(66.9, abs=0.05)
     assert safety.axle_lateral_force_limit(245e3) / 1e3 == pytest.approx(96.7, abs=0.05)
@@ -22,7 +23,8 @@ def test_paper_wagon_limits():
 
 
 def test_qp_and_unloading_limits():
-    # GB/T 5599-2019 (dynamics.md 2.2): 0.8 for R > 400 m and straight; 0.9 for 250-400 m
+    # GB/T 5599-2019 (as read by a public post-processor): 0.8 for R > 400 m and
+    # straight; 0.9 for 250-400 m
     assert safety.derailment_coefficient_limit(800.0) == 0.8
     assert safety.derailment_coefficient_limit() == 0.8
     assert safety.derailment_coefficient_limit(300.0) == 0.9

@@ -32,7 +32,7 @@ def test_bandpass_gain_as_designed(f):
 
 
 def test_bandpass_passes_3hz_rejects_0p1_and_30hz():
-    # GB/T 5599 band 0.5-10 Hz (dynamics.md 2.4); computed gains of the 4th-order design
+    # GB/T 5599-2019 bogie-stability band 0.5-10 Hz; computed gains of the 4th-order design
     assert _designed_gain(3.0, 0.5, 10.0) > 0.99
     assert _designed_gain(0.1, 0.5, 10.0) < 1e-4
     assert _designed_gain(30.0, 0.5, 10.0) < 1e-3

@@ -30,7 +30,8 @@ def _burst(n_high_half_cycles, high=11.0, base=4.0, duration=20.0):
 
 @pytest.mark.parametrize(("n", "stable"), [(5, True), (6, False), (9, False), (0, True)])
 def test_six_consecutive_peaks_rule(n, stable):
-    # GB/T 5599-2019 (dynamics.md 2.4): unstable if peaks >= 8 m/s^2 six or more times in a row
+    # GB/T 5599-2019 (8 m/s^2 as the paper, section 5.3): unstable if peaks >= 8 m/s^2
+    # six or more times in a row
     res = bogie_lateral_stability(_burst(n), FS)
     assert res.stable is stable
     assert res.longest_run == n  # computed: the filter keeps 11 above and 4 below 8 m/s^2

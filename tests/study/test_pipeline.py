@@ -225,7 +225,8 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
         assert (ga / "checkpoint.pkl").is_file() and (ga / "result.json").is_file()
         rows = (ga / "generations.csv").read_text().splitlines()
         assert rows[0].startswith("generation,") and len(rows) == 1 + c["generations"]
-        # optimization.md §2: N*P + N*NSel*gen evaluations, NSel = floor(6*0.9+0.5) = 5
+        # textbook MPGA loop (docs/mpga.md section 3): N*P + N*NSel*gen evaluations,
+        # NSel = floor(6*0.9+0.5) = 5
         assert c["n_evaluations"] == 12 + 2 * 5 * c["generations"]
         assert 1 <= c["generations"] <= 3 and len(c["design_mm"]) == 3
         des = f"Des{case[-1]}"
