@@ -1,7 +1,7 @@
 """Seed spread of the paper's objective and the seed count N of the GA (prints figures).
 
-For LM and two designs (by default the Des1 / Des2 of the example study
-with the paper's best conicity 0.107, README), runs the paper's two
+For LM and two designs (by default the quick study's Des1 and its best
+case-2 tread, on the Z1, Z2 of the cones 0.032 and 0.096 it used), runs the paper's two
 scenarios (600 m straight, R800 line, US class 5, 90 km/h; treadopt's
 ``paper-straight`` / ``paper-curve``) on the irregularity seeds 1..M and
 prints, per profile, the mean, standard deviation and standard error of f
@@ -17,6 +17,7 @@ is < 1 % or < 1 standard error.
 
     python benchmarks/bench_objective_seeds.py [--seeds 20] [--workers 2]
         [--length-scale 1.0] [--halving] [--des1 R2,R3,xO1] [--des2 R3,xC,yC]
+        [--cone1 0.032] [--cone2 0.096]
 """
 
 from __future__ import annotations
@@ -36,16 +37,19 @@ from treadopt.study.scenarios import curving_section
 from treadopt.vehicle import run_scenario, wagon_contact
 
 NAMES = ("f", "f1", "f2", "f3", "f4", "f5")
-#: The example study's designs (README, examples/paper-best-conicity.toml), mm.
-DES1_MM = (85.30, 624.77, -25.12)
-DES2_MM = (684.60, -8.991, 0.893)
+#: Designs of ``treadopt optimize --quick`` on the built-in defaults, mm, with the
+#: conicity of the cone whose Z1, Z2 they were built on (g3 band rule "admissible").
+#: Full precision: case 2's constructible set is so thin that y_C rounded to 1 um
+#: already breaks g2.
+DES1_MM, CONE1 = (105.74072908471021, 517.5749946355769, -25.24071210929118), 0.032
+DES2_MM, CONE2 = (488.18396395107646, -8.912424004005437, 0.798001144410271), 0.096
 
 
 def wheel_of(spec):
-    name, case, x_mm = spec
+    name, case, x_mm, cone = spec
     if case is None:
         return library.get(name)
-    cfg = ProfileDesignConfig.from_best_conicity(case, 0.107)
+    cfg = ProfileDesignConfig.from_best_conicity(case, cone)
     return design_profile(np.asarray(x_mm) * 1e-3, cfg)
 
 
@@ -80,10 +84,13 @@ def main() -> None:
                          "study; the vehicle model's own default is 5 mm)")
     ap.add_argument("--des1", default=",".join(map(str, DES1_MM)))
     ap.add_argument("--des2", default=",".join(map(str, DES2_MM)))
+    ap.add_argument("--cone1", type=float, default=CONE1,
+                    help="conicity of the cone whose Z1, Z2 Des1 is built on")
+    ap.add_argument("--cone2", type=float, default=CONE2)
     args = ap.parse_args()
-    specs = [("LM", None, None),
-             ("Des1", 1, tuple(float(v) for v in args.des1.split(","))),
-             ("Des2", 2, tuple(float(v) for v in args.des2.split(",")))]
+    specs = [("LM", None, None, None),
+             ("Des1", 1, tuple(float(v) for v in args.des1.split(",")), args.cone1),
+             ("Des2", 2, tuple(float(v) for v in args.des2.split(",")), args.cone2)]
     seeds = range(1, args.seeds + 1)
     lift = None if args.lift_limit_mm is None else args.lift_limit_mm * 1e-3
     jobs = [(s, k, args.length_scale, h, lift) for s in specs for k in seeds
@@ -102,7 +109,7 @@ def main() -> None:
           f"one evaluation per seed (contact data + both runs): "
           f"median {np.median(walls):.2f} s")
     table = {}
-    for name, _, _ in specs:
+    for name, *_ in specs:
         ok = [k for k in seeds if out[(name, k, False)] is not None]
         failed = sorted(set(seeds) - set(ok))
         rows = np.array([out[(name, k, False)] for k in ok])
@@ -134,7 +141,7 @@ def main() -> None:
         print("step halving: change of the seed mean and of the 90 % quantile, % "
               "(standard error of the statistic / of the paired change); pass = < 1 % or "
               "< 1 SE of the statistic")
-        for name, _, _ in specs:
+        for name, *_ in specs:
             common = [k for k in seeds if out[(name, k, False)] is not None
                       and out[(name, k, True)] is not None]
             a = np.array([out[(name, k, False)] for k in common])

@@ -7,7 +7,7 @@
    ideal track) at 90 km/h (a trial that runs to the end; an unstable one
    that derails stops early and costs less).
 3. The projected full paper run on this machine: per case 100 + 90 gen
-   evaluations (textbook MPGA loop, docs/mpga.md section 3; gen 60-75, the
+   evaluations (each on the study's N objective seeds) (textbook MPGA loop, docs/mpga.md section 3; gen 60-75, the
    paper stops at 66 and 74), minus the cache-hit share, divided over the
    cores; plus the 13-tread conicity study and the final LM/Des1/Des2 evaluation.
 4. ``treadopt optimize --quick`` end to end (subprocess), its wall time and
@@ -19,7 +19,6 @@
 from __future__ import annotations
 
 import json
-import math
 import os
 import subprocess
 import sys
@@ -31,14 +30,8 @@ from treadopt.assess.hunting import VehicleHuntingRun
 from treadopt.assess.objective import paper_objective
 from treadopt.optimize.problem import ProfileDesignConfig, design_conicity
 from treadopt.profiles import library
-from treadopt.study import (
-    CURVE,
-    STRAIGHT,
-    StudyConfig,
-    VehicleCriticalSpeed,
-    curving_section,
-    paper_scenarios,
-)
+from treadopt.study import CURVE, STRAIGHT, StudyConfig, VehicleCriticalSpeed, paper_scenarios
+from treadopt.study.scenarios import curving_section
 
 
 def _cores() -> int:
@@ -48,21 +41,31 @@ def _cores() -> int:
         return os.cpu_count() or 1
 
 
-def one_evaluation(repeat: int = 3) -> float:
-    """Best wall time [s] of one full-length GA evaluation of LM."""
+def one_evaluation(repeat: int = 3) -> tuple[float, int]:
+    """Best wall time [s] of one full-length GA evaluation of LM, and its seed count.
+
+    The GA evaluates every design on the study's N objective seeds (common
+    random numbers): N straight + N curve runs on one contact table.
+    """
     wheel, rail = library.get("LM"), library.get("CN60")
     design = ProfileDesignConfig.from_best_conicity(1)
-    runner = paper_scenarios(StudyConfig())
+    config = StudyConfig()
+    runner = paper_scenarios(config)
+    seeds = dict(runner.options).get("seeds") or (config.irregularity_seed,)
     list(runner((STRAIGHT,), wheel, rail, None))  # warm-up: numba caches, imports
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()  # contact data are rebuilt per call, as for a new design
         design_conicity(wheel, design)
-        straight, curve = runner((STRAIGHT, CURVE), wheel, rail, None)
-        value = paper_objective(straight, curve, curve_section=curving_section())
+        runs = list(runner((STRAIGHT, CURVE), wheel, rail, None))
+        values = [paper_objective(runs[2 * k], runs[2 * k + 1],
+                                  curve_section=curving_section()).f
+                  for k in range(len(runs) // 2)]
         times.append(time.perf_counter() - t0)
-    print(f"  LM: straight {straight.status}, curve {curve.status}, f = {value.f:.4f}")
-    return min(times)
+    print(f"  LM on {len(seeds)} seeds {tuple(seeds)}: statuses "
+          f"{sorted({r.status for r in runs})}, f per seed "
+          + ", ".join(f"{v:.4f}" for v in values))
+    return min(times), len(seeds)
 
 
 def one_hunting_trial(speed_kmh: float = 90.0) -> float:
@@ -106,8 +109,8 @@ def main() -> None:
     cores = _cores()
     print(f"cores available: {cores}")
     print("one full-length profile evaluation (GA individual, both scenarios):")
-    t_eval = one_evaluation()
-    print(f"  wall time {t_eval:.2f} s")
+    t_eval, n_seeds = one_evaluation()
+    print(f"  wall time {t_eval:.2f} s ({t_eval / n_seeds:.2f} s per seed)")
     print("one critical-speed trial (800 m excited + 400 m ideal track):")
     t_trial = one_hunting_trial()
     print(f"  wall time {t_trial:.2f} s")
@@ -122,9 +125,13 @@ def main() -> None:
         print(f"  wall time {wall:.1f} s; {n} requested evaluations, cache-hit share "
               f"{hits_quick:.0%}, feasible share of offspring {summary['_feasible_share']:.0%}")
 
-    # conicity study: 13 treads x (2 ends + ceil(log2(190 km/h / 1 km/h)) bisection steps)
-    trials = 2 + math.ceil(math.log2((250.0 - 60.0) / 1.0))
-    t_study = 13 * trials * t_trial / min(cores, 13)
+    # conicity study (seed method): 13 treads x (N + 1) runs per speed x (20 grid speeds
+    # 60-250 km/h + 2 x 1 bisection level to the 5 km/h bracket); an upper bound, the grid
+    # stops above two all-unstable speeds and failing runs stop early
+    cs = StudyConfig().conicity_study
+    runs_per_speed = cs.seeds + (1 if cs.kink else 0)
+    trials = runs_per_speed * (20 + 2)
+    t_study = 13 * trials * t_trial / cores
     t_final = 3 * (t_eval + trials * t_trial) / min(cores, 3)
     print(f"projection of the full paper run ({cores} cores; every evaluation simulated, "
           "i.e. an upper bound: g1-g3-inferior designs cost only the geometry):")

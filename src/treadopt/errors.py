@@ -32,6 +32,15 @@ class InputError(TreadoptError, ValueError):
             msg += f" ({detail})"
         super().__init__(msg)
 
+    def __reduce__(self):
+        # picklable with its fields, so that it crosses a process pool intact
+        return (_rebuild_input_error,
+                (type(self), self.name, self.value, self.valid, self.detail, self.unit))
+
+
+def _rebuild_input_error(cls, name, value, valid, detail, unit):
+    return cls(name, value, valid, detail, unit=unit)
+
 
 class OutputError(InputError):
     """An output location cannot be used (an existing file, a read-only folder ...)."""
@@ -47,8 +56,12 @@ class ProfileFormatError(ProfileError):
     def __init__(self, path: object, line: int | None, detail: str):
         self.path = path
         self.line = line
+        self.detail = detail
         where = f"{path}" if line is None else f"{path}, line {line}"
         super().__init__(f"{where}: {detail}")
+
+    def __reduce__(self):
+        return (type(self), (self.path, self.line, self.detail))
 
 
 class InfeasibleProfileError(ProfileError):
@@ -59,7 +72,11 @@ class InfeasibleProfileError(ProfileError):
 
     def __init__(self, constraint: str, detail: str):
         self.constraint = constraint
+        self.detail = detail
         super().__init__(f"infeasible profile ({constraint}): {detail}")
+
+    def __reduce__(self):
+        return (type(self), (self.constraint, self.detail))
 
 
 class ContactError(TreadoptError):

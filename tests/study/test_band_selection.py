@@ -158,3 +158,6 @@ def test_selection_goes_down_the_ranking():
     assert none.tried[-1].verdict == "not better than LM" and len(seen) == 3
     # no check: the GA optimum
     assert select_design(1, ranking, design, 0.95, None, 99 * KMH).chosen.rank == 1
+    # a re-evaluated ranking (selection seeds) records the GA's f of each candidate
+    sel = select_design(1, ranking, design, 0.95, None, 99 * KMH, ga_f=[0.7, 0.9, 0.8, 1.0])
+    assert sel.chosen.ga_f == 0.7 and sel.chosen.to_json()["ga_f"] == 0.7

@@ -292,11 +292,13 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
         assert stats["seeds"] == [1, 2, "kink"] and stats["statistic"] == "median"
         assert stats["median_kmh"] == entry["critical_speed_kmh"]
         assert stats["conservative_kmh"] <= stats["median_kmh"]
-        if obj["status"] == "ok":  # the GA objective: mean over the 2 objective seeds
-            assert obj["seeds"] == [1, 2] and len(obj["f_seeds"]) == 2
+        if obj["status"] == "ok":  # reported on the quick study's 6 selection seeds
+            assert obj["seeds"] == [1, 2, 3, 4, 5, 6] and len(obj["f_seeds"]) == 6
             assert obj["f"] == pytest.approx(np.mean(obj["f_seeds"]), rel=1e-12)
             assert obj["f_std"] == pytest.approx(np.std(obj["f_seeds"], ddof=1), rel=1e-12)
-    assert summary["objective_seeds"] == [1, 2]
+    assert summary["objective_seeds"] == [1, 2]  # the GA's
+    assert summary["selection_seeds"] == [1, 2, 3, 4, 5, 6]
+    assert summary["selection_candidates"] == 3
     assert summary["hunting"]["seeds"] == [1, 2, "kink"]
     stages = {p.stage for p in seen}
     assert {"conicity study", "optimise case1", "optimise case2", "evaluate", "report",
@@ -304,7 +306,8 @@ def test_quick_run_writes_the_whole_run_folder(quick_run):
 
 
 def test_design_objective_matches_its_evaluation(quick_run):
-    # the GA's value of the chosen case-1 design is re-computed in the evaluation stage
+    # the chosen case-1 design's f on the selection seeds is re-computed in the evaluation
+    # stage; the candidates are re-ranked by it and carry the GA's f (2 seeds) beside it
     out, result, _ = quick_run
     sel = result.summary["design_selection"]["case1"]
     if "Des1" not in result.profiles:
@@ -312,8 +315,11 @@ def test_design_objective_matches_its_evaluation(quick_run):
     chosen = sel["candidates"][sel["chosen_rank"] - 1]
     des = result.profiles["Des1"]
     assert des.objective["f"] == pytest.approx(chosen["f"], rel=1e-12)  # same seeds
-    if sel["chosen_rank"] == 1:
-        assert des.objective["f"] == result.cases[1].f
+    assert sel["lm_f"] == pytest.approx(result.profiles["LM"].objective["f"], rel=1e-12)
+    fs = [c["f"] for c in sel["candidates"]]
+    assert fs == sorted(fs) and all(c["ga_f"] is not None for c in sel["candidates"])
+    ga_fs = {round(f, 12) for _, f, _ in result.cases[1].ranking[:3]}
+    assert {round(c["ga_f"], 12) for c in sel["candidates"]} <= ga_fs
     lo, hi = result.summary["conicity_study"]["g3_bands"]["case1"]["limits"]
     assert lo < des.conicity_3mm < hi  # constraint g3 (paper Eq. 25, or the band rule)
 

@@ -254,11 +254,21 @@ class StudyConfig:
     objective_seeds : int, default 3
         Irregularity seeds N of the GA objective: f is the mean over the
         seeds ``irregularity_seed`` ... ``irregularity_seed + N - 1``, the
-        same for every design (common random numbers).  3 makes the
-        standard error of f at most a quarter of the LM - best-design
-        difference on the current wagon model (std of f 0.055 per seed,
-        difference 0.147; docs/objective-seeds.md;
-        ``benchmarks/bench_objective_seeds.py`` re-measures it).
+        same for every design (common random numbers).  A cost choice: the
+        GA's search resolution (paired standard error of a difference
+        0.0076 at N = 3 against an LM - design difference of ~0.018 on the
+        current wagon model; docs/objective-seeds.md).
+    selection_seeds : int, default 15
+        Seeds of the decision: LM and each case's best
+        ``selection_candidates`` of the GA ranking are re-evaluated on the
+        seeds ``irregularity_seed`` ... + ``selection_seeds`` - 1 (the GA's
+        seeds first), re-ranked, and Des1 / Des2 are chosen and reported
+        on them.  15 makes the standard error of f at most a quarter of the
+        LM - best-design difference (per-seed std 0.017, difference 0.018;
+        ``benchmarks/bench_objective_seeds.py`` re-measures it); 0: decide
+        on the GA's f.
+    selection_candidates : int, default 5
+        How many of the GA's best designs per case are re-evaluated.
     lift_limit_mm : float or None, default None
         Wheel lift that stops a scenario run [mm]; None: the wheel's flange
         height (a lift above 5 mm, the vehicle model's default stop, is a
@@ -298,6 +308,8 @@ class StudyConfig:
     case2_bounds_mm: tuple | None = None
     critical_speeds: bool = True
     objective_seeds: int = 3
+    selection_seeds: int = 15
+    selection_candidates: int = 5
     lift_limit_mm: float | None = None
     stability_margin: float = 1.1
     max_candidates: int = 20
@@ -335,6 +347,10 @@ class StudyConfig:
         check_number("conicity_band", self.conicity_band, 1e-4, 0.1)
         check_number("objective_seeds", self.objective_seeds, 1, 1000, integer=True)
         object.__setattr__(self, "objective_seeds", int(self.objective_seeds))
+        check_number("selection_seeds", self.selection_seeds, 0, 1000, integer=True)
+        object.__setattr__(self, "selection_seeds", int(self.selection_seeds))
+        check_number("selection_candidates", self.selection_candidates, 1, 1000, integer=True)
+        object.__setattr__(self, "selection_candidates", int(self.selection_candidates))
         if self.lift_limit_mm is not None:
             check_number("lift_limit_mm", self.lift_limit_mm, 0.1, 50.0)
         check_number("stability_margin", self.stability_margin, 0.0, 3.0)
@@ -375,7 +391,8 @@ class StudyConfig:
         (NSGA-II: 8 x 3); tracks at 0.25 of the paper's lengths (150 m
         straight: 6 s at 90 km/h, enough for the ride index); 5 treads,
         2 hunting seeds and the kink run on a 20 km/h grid (70-210 km/h)
-        bisected to 10 km/h, 150 m + 230 m hunting track; the objective over 2 seeds; a g3 band of
+        bisected to 10 km/h, 150 m + 230 m hunting track; the objective over 2 seeds, the
+        best 3 designs per case re-evaluated on 6 for the choice; a g3 band of
         +-0.03 so that the tiny populations meet feasible treads; the
         stability check goes at most 5 candidates down the ranking.
         """
@@ -384,6 +401,8 @@ class StudyConfig:
             conicity_band=0.03,
             max_candidates=5,
             objective_seeds=2,
+            selection_seeds=6,
+            selection_candidates=3,
             conicity_study=ConicitySettings(
                 n_treads=5, speed_min_kmh=70.0, speed_max_kmh=210.0, speed_tolerance_kmh=10.0,
                 search_step_kmh=20.0, excited_length=150.0, ideal_length=230.0, seeds=2,

@@ -121,13 +121,66 @@ def _warnings(config: StudyConfig, study: ConicityStudyResult | None,
     return out
 
 
+def _objectives(jobs: list[tuple], workers: int) -> list[dict]:
+    """:func:`seed_objective` of every ``(wheel, design)`` job (local processes if workers > 1)."""
+    if workers <= 1 or len(jobs) <= 1:
+        return [seed_objective(*job) for job in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = multiprocessing.get_context("spawn")  # safe next to threads (rich, dask)
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
+        return list(pool.map(seed_objective, *zip(*jobs, strict=True)))
+
+
+def _confirmed(config: StudyConfig, outcomes: dict[int, CaseOutcome],
+               designs: dict[int, ProfileDesignConfig], baseline,
+               reference: ProfileDesignConfig, workers: int, report: ProgressFn
+               ) -> tuple[float, dict[int, tuple]]:
+    """LM's f and each case's best ``selection_candidates`` re-evaluated on the selection seeds.
+
+    ``designs`` / ``reference`` carry the runner of the selection seeds.
+    Returns LM's f and per case the confirmed ranking (x, f, values, GA f),
+    sorted by the confirmed f; a candidate that fails a run there is left out.
+    """
+    cands = {c: (res.ranking or ((res.x, res.f, res.values),))[:config.selection_candidates]
+             for c, res in outcomes.items() if res.feasible}
+    jobs = [(baseline, reference)]
+    index = []
+    for case, ranking in cands.items():
+        for x, f, _ in ranking:
+            wheel, _pts = _design_wheel(case, x, designs[case])
+            if wheel is not None:
+                jobs.append((wheel, designs[case]))
+                index.append((case, x, f))
+    report(StudyProgress("evaluate", f"LM and {len(index)} candidates on "
+                         f"{config.selection_seeds} selection seeds", 0, len(jobs)))
+    values = _objectives(jobs, workers)
+    lm_f = values[0]["f"]
+    out: dict[int, list] = {c: [] for c in cands}
+    for (case, x, ga_f), v in zip(index, values[1:], strict=True):
+        if v["f"] is not None:
+            terms = {k: v[k] for k in ("f1", "f2", "f3", "f4", "f5")}
+            out[case].append((x, float(v["f"]), terms, float(ga_f)))
+    ranked = {c: tuple(sorted(r, key=lambda t: t[1])) for c, r in out.items()}
+    return (float("inf") if lm_f is None else float(lm_f)), ranked
+
+
 def _select(config: StudyConfig, outcomes: dict[int, CaseOutcome],
             designs: dict[int, ProfileDesignConfig], baseline, reference: ProfileDesignConfig,
             hunting: VehicleCriticalSpeed, required: float, workers: int,
             report: ProgressFn) -> dict[int, Selection]:
-    """Des1 / Des2: the best candidates better than LM and stable to ``required`` m/s."""
+    """Des1 / Des2: the best candidates better than LM and stable to ``required`` m/s.
+
+    With ``selection_seeds`` the candidates and LM are compared on those
+    seeds (``designs`` / ``reference`` carry their runner), else on the GA's.
+    """
+    confirmed = None
     if not any(res.feasible for res in outcomes.values()):
         lm_f = float("inf")
+    elif config.selection_seeds:
+        lm_f, confirmed = _confirmed(config, outcomes, designs, baseline, reference, workers,
+                                     report)
     else:
         report(StudyProgress("evaluate", "LM objective for the design selection"))
         lm_f = seed_objective(baseline, reference)["f"]
@@ -142,9 +195,13 @@ def _select(config: StudyConfig, outcomes: dict[int, CaseOutcome],
         ranking = res.ranking if res.feasible else ()
         if res.feasible and not ranking:  # an optimiser without a ranking: its optimum only
             ranking = ((res.x, res.f, res.values),)
+        ga_f = None
+        if confirmed is not None and res.feasible:
+            ranking = tuple(t[:3] for t in confirmed[case])
+            ga_f = tuple(t[3] for t in confirmed[case])
         report(StudyProgress("evaluate", f"{case_dir(case)}: stability check of the candidates"))
         out[case] = select_design(case, ranking, designs[case], lm_f, check, required,
-                                  config.max_candidates)
+                                  config.max_candidates, ga_f=ga_f)
     return out
 
 
@@ -299,6 +356,10 @@ def run_study(
                                                  SPECTRUM, config.irregularity_seed,
                                                  config.creep_law)
     critical = hunting if config.critical_speeds else None
+    if config.selection_seeds:  # the decision and the final figures on the selection seeds
+        sel_runner = paper_scenarios(replace(config, objective_seeds=config.selection_seeds))
+        designs = {c: replace(d, runner=sel_runner) for c, d in designs.items()}
+        reference = replace(reference, runner=sel_runner)
     selections = _select(config, outcomes, designs, baseline, reference, hunting, required,
                          workers, report)
     timings["selection_s"] = time.perf_counter() - t0
@@ -362,6 +423,9 @@ def run_study(
             "statistic": study.statistic if study is not None else None,
         },
         "objective_seeds": list(runner.seeds),
+        # the seeds of the choice of Des1 / Des2 and of the profiles' f below
+        "selection_seeds": list(reference.runner.seeds),
+        "selection_candidates": config.selection_candidates if config.selection_seeds else None,
         "hunting": {"method": config.conicity_study.method,
                     "seeds": [v if isinstance(v, str) else int(v) for v in hunting.ensemble],
                     "statistic": config.conicity_study.statistic,

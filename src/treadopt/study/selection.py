@@ -41,7 +41,9 @@ __all__ = ["Candidate", "Selection", "select_design"]
 class Candidate:
     """One design tried for a case.
 
-    ``rank`` 1 = the GA optimum; ``verdict`` "chosen", "unstable",
+    ``rank`` 1 = the best of the ranking (the GA optimum, or the best on the
+    selection seeds); ``ga_f`` the GA's f when ``f`` is the re-evaluated one;
+    ``verdict`` "chosen", "unstable",
     "not better than LM" or "no profile"; ``unstable_speed`` [m/s] the top
     speed of the check at which a seed was unstable, with the classes seen
     there; ``critical`` the check's JSON.
@@ -55,10 +57,12 @@ class Candidate:
     unstable_speed: float | None = None
     classes: dict | None = None
     critical: dict | None = None
+    ga_f: float | None = None
 
     def to_json(self) -> dict:
         return {"rank": self.rank, "design_mm": [float(v) * 1e3 for v in self.x],
                 "f": None if not math.isfinite(self.f) else float(self.f),
+                "ga_f": self.ga_f,
                 "verdict": self.verdict,
                 "unstable_speed_kmh": (None if self.unstable_speed is None
                                        else self.unstable_speed * 3.6),
@@ -90,7 +94,8 @@ class Selection:
 def select_design(case: int, ranking: Sequence[tuple[np.ndarray, float, dict]],
                   design: ProfileDesignConfig, lm_f: float,
                   check: Callable[[object, float], object] | None, required_speed: float,
-                  max_candidates: int = 20) -> Selection:
+                  max_candidates: int = 20,
+                  ga_f: Sequence[float] | None = None) -> Selection:
     """Go down ``ranking`` to the first usable design (module docstring).
 
     Parameters
@@ -103,6 +108,8 @@ def select_design(case: int, ranking: Sequence[tuple[np.ndarray, float, dict]],
         (no stability check).
     required_speed : float, m/s (<= 0: no stability check).
     max_candidates : int.
+    ga_f : the GA's f of each ranking entry when ``ranking`` holds
+        re-evaluated f (selection seeds), for the record.
 
     Returns
     -------
@@ -111,25 +118,26 @@ def select_design(case: int, ranking: Sequence[tuple[np.ndarray, float, dict]],
     tried: list[Candidate] = []
     for rank, (x, f, values) in enumerate(ranking[:max_candidates], start=1):
         x = np.asarray(x, dtype=float)
+        extra = {} if ga_f is None else {"ga_f": float(ga_f[rank - 1])}
         if not f < lm_f:
-            tried.append(Candidate(rank, x, float(f), dict(values), "not better than LM"))
+            tried.append(Candidate(rank, x, float(f), dict(values), "not better than LM", **extra))
             break  # the ranking is sorted: no later candidate is better
         try:
             wheel = design_profile(x, design)
         except InfeasibleProfileError:
-            tried.append(Candidate(rank, x, float(f), dict(values), "no profile"))
+            tried.append(Candidate(rank, x, float(f), dict(values), "no profile", **extra))
             continue
         if check is None or required_speed <= 0:
-            tried.append(Candidate(rank, x, float(f), dict(values), "chosen"))
+            tried.append(Candidate(rank, x, float(f), dict(values), "chosen", **extra))
             break
         res = check(wheel, required_speed)
         if res.v_any_bound == "above_range":
             tried.append(Candidate(rank, x, float(f), dict(values), "chosen",
-                                   critical=res.to_dict()))
+                                   critical=res.to_dict(), **extra))
             break
         level = next(lv for lv in reversed(res.levels) if lv.n_unstable)
         tried.append(Candidate(rank, x, float(f), dict(values), "unstable", level.speed,
-                               level.classes, res.to_dict()))
+                               level.classes, res.to_dict(), **extra))
     chosen = next((c for c in tried if c.verdict == "chosen"), None)
     v = required_speed * 3.6
     if chosen is None:
