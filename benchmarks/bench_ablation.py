@@ -83,7 +83,7 @@ def row(name, over, n_seeds, assess_seeds, vmax_kmh, pool, workers):
     res = seed_critical_speed(run, ens, 60.0 * KMH, vmax_kmh * KMH, 10.0 * KMH, 5.0 * KMH,
                               max_workers=workers)
     cls = ""
-    if res.v_any is not None:
+    if res.v_any_bound != "above_range":
         above = [lv for lv in res.levels if lv.speed >= res.v_any - 1e-9 and lv.n_unstable]
         if above:
             counts = Counter(r.hunting_class for r in above[0].runs if r.unstable)
@@ -93,10 +93,12 @@ def row(name, over, n_seeds, assess_seeds, vmax_kmh, pool, workers):
     wv = np.mean([a[0]["ride_index_vertical"] for a in assessed])
     fails = sorted(set().union(*(a[1] for a in assessed)))
 
-    def kmh(v):
-        return f"> {vmax_kmh:g}" if v is None else f"{v * 3.6:.0f}"
+    def kmh(v, bound):
+        if bound == "above_range":
+            return f"> {vmax_kmh:g}"
+        return f"<= {v * 3.6:.0f}" if bound == "below_range" else f"{v * 3.6:.0f}"
 
-    print(f"| {name} | {kmh(res.v_any)} | {kmh(res.v50)} | {cls or '-'} | {wl:.2f} | "
+    print(f"| {name} | {kmh(res.v_any, res.v_any_bound)} | {kmh(res.v50, res.v50_bound)} | {cls or '-'} | {wl:.2f} | "
           f"{wv:.2f} | {', '.join(fails) or 'none'} | {time.perf_counter() - t0:.0f} s |",
           flush=True)
 

@@ -133,6 +133,37 @@ def _objectives(jobs: list[tuple], workers: int) -> list[dict]:
         return list(pool.map(seed_objective, *zip(*jobs, strict=True)))
 
 
+def _with_seeds(design: ProfileDesignConfig, seeds) -> ProfileDesignConfig:
+    """``design`` whose runner runs the irregularity seeds ``seeds``."""
+    options = dict(design.runner.options)
+    options.pop("seed", None)
+    options["seeds"] = tuple(int(v) for v in seeds)
+    return replace(design, runner=replace(design.runner, options=tuple(options.items())))
+
+
+def _selection_seeds(config: StudyConfig, baseline, reference: ProfileDesignConfig,
+                     workers: int, report: ProgressFn) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The first ``selection_seeds`` seeds on which LM finishes both runs, and those skipped.
+
+    A track sample on which the reference tread itself derails (seed 9 of
+    the paper scenarios: every tread tried leaves its contact table at the
+    exit of the R800 curve) cannot rank treads against LM; the next seed
+    takes its place.  At most three times as many seeds are tried.
+    """
+    n, first = config.selection_seeds, config.irregularity_seed
+    ok: list[int] = []
+    skipped: list[int] = []
+    nxt = first
+    while len(ok) < n and nxt < first + 3 * n:
+        batch = list(range(nxt, min(nxt + n - len(ok), first + 3 * n)))
+        nxt = batch[-1] + 1
+        report(StudyProgress("evaluate", f"LM on selection seeds {batch[0]}-{batch[-1]}"))
+        values = _objectives([(baseline, _with_seeds(reference, (k,))) for k in batch], workers)
+        for k, v in zip(batch, values, strict=True):
+            (ok if v["status"] == "ok" else skipped).append(k)
+    return tuple(ok[:n]), tuple(skipped)
+
+
 def _confirmed(config: StudyConfig, outcomes: dict[int, CaseOutcome],
                designs: dict[int, ProfileDesignConfig], baseline,
                reference: ProfileDesignConfig, workers: int, report: ProgressFn
@@ -356,10 +387,13 @@ def run_study(
                                                  SPECTRUM, config.irregularity_seed,
                                                  config.creep_law)
     critical = hunting if config.critical_speeds else None
-    if config.selection_seeds:  # the decision and the final figures on the selection seeds
-        sel_runner = paper_scenarios(replace(config, objective_seeds=config.selection_seeds))
-        designs = {c: replace(d, runner=sel_runner) for c, d in designs.items()}
-        reference = replace(reference, runner=sel_runner)
+    skipped_seeds: tuple[int, ...] = ()
+    if config.selection_seeds and any(res.feasible for res in outcomes.values()):
+        # the decision and the final figures on the selection seeds
+        seeds, skipped_seeds = _selection_seeds(config, baseline, reference, workers, report)
+        if seeds:
+            designs = {c: _with_seeds(d, seeds) for c, d in designs.items()}
+            reference = _with_seeds(reference, seeds)
     selections = _select(config, outcomes, designs, baseline, reference, hunting, required,
                          workers, report)
     timings["selection_s"] = time.perf_counter() - t0
@@ -395,6 +429,10 @@ def run_study(
     criteria = objective_criteria(config.speed_kmh, 2.0 * wagon.static_wheel_load, radius,
                                   reference.processing)
     warnings = _warnings(config, study, outcomes, bands, selections)
+    if skipped_seeds:
+        warnings.append(f"selection seeds {list(skipped_seeds)} skipped: LM does not finish both "
+                        "runs on them (a derailment of the reference tread cannot rank "
+                        "treads); the next seeds take their place")
     for text in warnings:
         logger.warning(text)
     summary = {
@@ -426,6 +464,7 @@ def run_study(
         # the seeds of the choice of Des1 / Des2 and of the profiles' f below
         "selection_seeds": list(reference.runner.seeds),
         "selection_candidates": config.selection_candidates if config.selection_seeds else None,
+        "selection_seeds_skipped": list(skipped_seeds),  # LM did not finish a run on them
         "hunting": {"method": config.conicity_study.method,
                     "seeds": [v if isinstance(v, str) else int(v) for v in hunting.ensemble],
                     "statistic": config.conicity_study.statistic,
