@@ -44,6 +44,9 @@ VARIANTS = {
     "model as built (k2-empty)": {},
     "plain three-piece truck (no cross-bracing, no side-bearing preload)":
         {"cross_bracing_stiffness": 1.0, "side_bearing_preload": 0.0},
+    "plain truck with a steel centre plate (friction 0.3)":
+        {"cross_bracing_stiffness": 1.0, "side_bearing_preload": 0.0,
+         "centre_plate_friction": 0.3},
     "no cross-bracing": {"cross_bracing_stiffness": 1.0},
     "cross-bracing read as shear stiffness (51.7 MN/m)": {"cross_bracing_stiffness": 51.7e6},
     "side-bearing preload 4 kN (former guess)": {"side_bearing_preload": 4.0e3},
