@@ -8,7 +8,8 @@ the study's default hunting set-up (800 m FRA class 5 + 400 m ideal track,
 * the seed-ensemble critical speed (``seed_critical_speed``) on the seeds
   1..N plus the 15 mm kink run, for every N of ``--n`` (nested seeds): the
   conservative figure v_any (lowest speed with any unstable run), v50 (the
-  unstable share crosses 0.5), the lowest excited-track failure, windows,
+  unstable share crosses 0.5) and its logistic fit (the study's median
+  statistic), the lowest excited-track failure, windows,
   the number of runs and the wall time on ``--workers`` processes - what is
   needed to choose N and to check the 2-minute budget;
 * with ``--robust``: the same for the largest N at half the step and with
@@ -50,7 +51,8 @@ def show(label, res, wall):
 
     windows = "; ".join(f"{a * 3.6:.0f}-{b * 3.6:.0f}" for a, b in res.windows) or "-"
     print(f"   {label:28s} v_any {kmh(res.v_any, res.v_any_bound):>14s}  "
-          f"v50 {kmh(res.v50, res.v50_bound):>14s}  ideal-only v_any {kmh(res.v_any_ideal):>6s}"
+          f"v50 {kmh(res.v50, res.v50_bound):>14s}  v50 fitted {kmh(res.v50_fit):>6s}  "
+          f"ideal-only v_any {kmh(res.v_any_ideal):>6s}"
           f"  fail {kmh(res.v_fail):>6s}  windows {windows}  {res.n_runs} runs {wall:.0f} s")
 
 

@@ -7,7 +7,12 @@ from dataclasses import dataclass
 
 import pytest
 
-from treadopt.assess.hunting_seeds import SeedCriticalSpeed, seed_critical_speed, wilson_interval
+from treadopt.assess.hunting_seeds import (
+    SeedCriticalSpeed,
+    logistic_crossing,
+    seed_critical_speed,
+    wilson_interval,
+)
 from treadopt.assess.instability import HuntingOutcome
 from treadopt.errors import InputError
 
@@ -64,7 +69,11 @@ def test_conservative_and_median_speeds():
     assert res.v_any_bound == "bracketed" and res.v50_bound == "bracketed"
     assert 100.0 - 1e-9 <= res.v_any * 3.6 <= 101.0
     assert 120.0 - 1e-9 <= res.v50 * 3.6 <= 121.0
-    assert res.critical_speed == res.v50 and res.statistic == "median"
+    # the median statistic is the fitted crossing: onsets spread evenly over 100-140 km/h
+    # put it at their middle, 120 km/h (computed: the MLE of a symmetric design), within
+    # the bisection levels' resolution
+    assert res.statistic == "median" and res.critical_speed == res.v50_fit
+    assert 115.0 <= res.v50_fit * 3.6 <= 125.0
     assert 119.0 <= res.stable_speed * 3.6 < 120.0
     cons = scan(statistic="conservative")
     assert cons.critical_speed == cons.v_any and 99.0 <= cons.stable_speed * 3.6 < 100.0
@@ -151,3 +160,41 @@ def test_wagon_ensemble_is_robust_to_step_halving_and_a_tiny_perturbation():
     for variant in (replace(base, step_scale=0.5), replace(base, perturbation=1e-9)):
         got = stats(variant)
         assert abs(got[0] - ref[0]) <= tol + 1e-9 and abs(got[1] - ref[1]) <= tol + 1e-9
+
+
+def test_logistic_crossing_recovers_a_known_curve():
+    # outcomes drawn from P = 1 / (1 + exp(-(v - 50) / 2)) at 10 speeds x 200 runs: the
+    # maximum-likelihood fit recovers v50 = 50 and s = 2 to sampling accuracy (Finney 1971)
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    v = np.repeat(np.linspace(40.0, 60.0, 10), 200)
+    y = rng.random(v.size) < 1.0 / (1.0 + np.exp(-(v - 50.0) / 2.0))
+    v50, scale = logistic_crossing(v, y, 0.1)
+    assert v50 == pytest.approx(50.0, abs=0.3) and scale == pytest.approx(2.0, rel=0.15)
+
+
+def test_logistic_crossing_of_separated_outcomes_is_the_middle_of_the_gap():
+    # stable up to 100, unstable from 110: the likelihood grows as s -> 0, the bound on s
+    # leaves v50 in the middle of the gap (symmetric data)
+    v = [90.0, 100.0, 110.0, 120.0]
+    v50, scale = logistic_crossing(v, [False, False, True, True], 0.5)
+    assert v50 == pytest.approx(105.0, abs=0.5) and scale == pytest.approx(0.5)
+    assert logistic_crossing(v, [False] * 4, 0.5) is None  # one outcome only
+
+
+def test_fitted_crossing_moves_less_than_the_first_crossing_when_one_seed_flips():
+    # a wide bistable range where the share hovers near 0.5 (the LM case of
+    # docs/critical-speed.md §4): one seed that changes its outcome at 180 km/h moves the
+    # first crossing by a whole grid step, the fitted one by a few km/h
+    def model(onsets):
+        return Onsets(onset=onsets)
+
+    # shares at 180 / 190 km/h: 4/10, 5/10 (first crossing 190) and 5/10, 5/10 (180)
+    base = (160.0, 170.0, 170.0, 175.0, 185.0, 195.0, 195.0, 200.0, 200.0, 200.0)
+    flip = (160.0, 170.0, 170.0, 175.0, 180.0, 195.0, 195.0, 200.0, 200.0, 200.0)
+    kw = dict(seeds=tuple(range(1, 11)), speed_min=150 * KMH, speed_max=210 * KMH,
+              grid_step=10 * KMH, tolerance=5 * KMH, refine=False, top_levels=0)
+    a, b = scan(model(base), **kw), scan(model(flip), **kw)
+    assert abs(a.v50 - b.v50) * 3.6 == pytest.approx(10.0)
+    assert abs(a.v50_fit - b.v50_fit) * 3.6 < 5.0

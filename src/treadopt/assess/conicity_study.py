@@ -424,5 +424,5 @@ def run_conicity_study(
         hunting=tuple(res.to_dict() for res in results if hasattr(res, "to_dict")),
         statistic=str(getattr(results[0], "statistic", "")) if ensemble else "",
         conservative_speeds=stat("v_any"),
-        median_speeds=stat("v50"),
+        median_speeds=stat("median"),
     )

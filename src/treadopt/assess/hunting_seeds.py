@@ -14,6 +14,12 @@ upper boundary show), refines the two boundaries by bisection, and reports
   0.5 (the lowest evaluated speed with share >= 0.5 whose evaluated
   neighbour below has share < 0.5, bracketed to ``tolerance``), with the
   Wilson score interval of the share at every speed;
+* ``v50_fit``: the same crossing of a logistic share curve fitted to every
+  run by maximum likelihood (the ED50 of dose-response analysis; Finney
+  1971).  Where the share hovers near 0.5 over a wide bistable range a
+  single seed that changes its outcome moves the first crossing by a grid
+  step (measured on LM: 195 vs 180 km/h under step halving), the fitted
+  crossing by a few km/h; the "median" statistic reports it;
 * ``v_any``: the lowest speed with any unstable seed (the conservative
   figure, consistent with co-existing attractors), bracketed to
   ``tolerance``;
@@ -38,6 +44,8 @@ References
    computer simulations", Proc. IMechE F 220 (2006) 13-27.
 .. [4] S. Iwnicki, S. Stichel, A. Orlova, M. Hecht, "Dynamics of railway
    freight vehicles", Vehicle System Dynamics 53(7) (2015) 995-1033.
+.. [5] D. J. Finney, *Probit Analysis*, 3rd ed., Cambridge University Press,
+   1971 (the median effective dose of a fitted dose-response curve).
 """
 
 from __future__ import annotations
@@ -59,6 +67,7 @@ __all__ = [
     "SpeedLevel",
     "SeedCriticalSpeed",
     "wilson_interval",
+    "logistic_crossing",
     "seed_critical_speed",
 ]
 
@@ -85,6 +94,49 @@ def wilson_interval(k: int, n: int, z: float = _Z95) -> tuple[float, float]:
     centre = (p + z2 / (2 * n)) / (1 + z2 / n)
     half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
     return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def logistic_crossing(speeds: Sequence[float], unstable: Sequence[bool],
+                      min_scale: float) -> tuple[float, float] | None:
+    """Maximum-likelihood logistic curve P(unstable | v) = 1 / (1 + exp(-(v - v50) / s)).
+
+    Parameters
+    ----------
+    speeds : speed of every run, m/s.
+    unstable : its outcome.
+    min_scale : lower bound of ``s``, m/s (with outcomes separated by speed
+        the likelihood grows as ``s`` -> 0; the bound puts ``v50`` in the
+        middle of the gap between the last all-stable and the first
+        all-unstable speed).
+
+    Returns
+    -------
+    (v50, s) in m/s, or None without both outcomes or with ``v50``
+    outside the speeds' range.
+    """
+    import numpy as np
+    from scipy.optimize import minimize
+
+    v = np.asarray(speeds, dtype=float)
+    y = np.asarray(unstable, dtype=float)
+    if v.size < 2 or y.min() == y.max():
+        return None
+    lo, hi = float(v.min()), float(v.max())
+    span = max(hi - lo, min_scale)
+
+    def nll(p):
+        z = (v - p[0]) / p[1]
+        # log(1 + exp(-z)) and log(1 + exp(z)), written to stay finite
+        return float(np.sum(y * np.logaddexp(0.0, -z) + (1.0 - y) * np.logaddexp(0.0, z)))
+
+    # start at the share-weighted mean speed between the classes
+    x0 = [0.5 * (v[y > 0].min() + v[y < 1].max()), max(min_scale, 0.1 * span)]
+    res = minimize(nll, x0, method="L-BFGS-B",
+                   bounds=[(lo, hi), (min_scale, 10.0 * span)])
+    v50, scale = float(res.x[0]), float(res.x[1])
+    if not lo < v50 < hi:
+        return None
+    return v50, scale
 
 
 @dataclass(frozen=True)
@@ -207,8 +259,9 @@ class SeedCriticalSpeed:
     seeds : tuple of int (or str: "kink")
     levels : tuple of SpeedLevel, by speed.
     tolerance : float, bracket width of the refined boundaries, m/s.
-    statistic : "median" (``critical_speed`` = ``v50``, the default: the
-        speed at which the unstable share crosses 0.5) or "conservative"
+    statistic : "median" (``critical_speed`` = ``v50_fit``, else ``v50``,
+        the default: the speed at which the unstable share crosses 0.5) or
+        "conservative"
         (``v_any``).
     grid : tuple of float, the grid speeds, m/s.
     complete : bool, False if the scan stopped at the first unstable level
@@ -247,6 +300,25 @@ class SeedCriticalSpeed:
         return _crossing(self.levels, _half)[2]
 
     @property
+    def v50_fit(self) -> float | None:
+        """Crossing of the fitted logistic share curve (:func:`logistic_crossing`),
+        m/s; None unless the share crosses 0.5 inside the speeds tried."""
+        fit = self._fit()
+        return None if fit is None else fit[0]
+
+    @property
+    def median(self) -> float | None:
+        """The "median" statistic: ``v50_fit``, else ``v50``, m/s."""
+        return self.v50_fit if self.v50_fit is not None else self.v50
+
+    def _fit(self) -> tuple[float, float] | None:
+        if self.v50_bound != "bracketed":
+            return None
+        runs = [r for lv in self.levels for r in lv.runs]
+        return logistic_crossing([r.speed for r in runs], [r.unstable for r in runs],
+                                 0.25 * self.tolerance)
+
+    @property
     def v_any_ideal(self) -> float | None:
         return _crossing(self.levels, _any_ideal)[0]
 
@@ -277,7 +349,10 @@ class SeedCriticalSpeed:
     @property
     def critical_speed(self) -> float:
         """The chosen statistic (``statistic``), m/s."""
-        v = self.v_any if self.statistic == "conservative" else self.v50
+        if self.statistic == "conservative":
+            v = self.v_any
+        else:  # the fitted crossing where the share crosses 0.5 inside the range
+            v = self.median
         return float("nan") if v is None else float(v)
 
     @property
@@ -324,6 +399,8 @@ class SeedCriticalSpeed:
             "complete": self.complete,
             "v_any_kmh": kmh(self.v_any), "v_any_bound": self.v_any_bound,
             "v50_kmh": kmh(self.v50), "v50_bound": self.v50_bound,
+            "v50_fit_kmh": kmh(self.v50_fit),
+            "v50_fit_scale_kmh": None if self._fit() is None else self._fit()[1] * 3.6,
             "v_any_ideal_kmh": kmh(self.v_any_ideal), "v50_ideal_kmh": kmh(self.v50_ideal),
             "v_fail_kmh": kmh(self.v_fail),
             "windows_kmh": [[a * 3.6, b * 3.6] for a, b in self.windows],

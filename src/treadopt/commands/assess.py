@@ -346,7 +346,8 @@ def _ensemble_cmd(wheel, rail, wagon, v0, v1, tol, excited_length, ideal_length,
     typer.echo(f"critical speed ({statistic}): {res.critical_speed_kmh:.1f} km/h"
                + ("" if res.bound == "bracketed" else f" ({res.bound})"))
     typer.echo(f"lowest speed with any unstable run: {fmt('v_any_kmh', 'v_any_bound')}; "
-               f"unstable share crosses 0.5 at {fmt('v50_kmh', 'v50_bound')}; "
+               f"unstable share crosses 0.5 at {fmt('v50_kmh', 'v50_bound')} (first crossing; "
+               f"fitted share curve: {fmt('v50_fit_kmh')}); "
                f"first excited-track failure: {fmt('v_fail_kmh')}")
 
 

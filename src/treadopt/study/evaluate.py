@@ -127,8 +127,8 @@ def critical_summary(hunting) -> dict | None:
         return None if v is None else float(v) * 3.6
 
     return {"statistic": hunting.statistic, "conservative_kmh": kmh(hunting.v_any),
-            "conservative_bound": hunting.v_any_bound, "median_kmh": kmh(hunting.v50),
-            "median_bound": hunting.v50_bound, "conservative_ideal_kmh": kmh(hunting.v_any_ideal),
+            "conservative_bound": hunting.v_any_bound, "median_kmh": kmh(hunting.median),
+            "median_bound": hunting.v50_bound, "median_first_crossing_kmh": kmh(hunting.v50), "conservative_ideal_kmh": kmh(hunting.v_any_ideal),
             "excited_failure_kmh": kmh(hunting.v_fail),
             "windows_kmh": [[a * 3.6, b * 3.6] for a, b in hunting.windows],
             "seeds": [s if isinstance(s, str) else int(s) for s in hunting.seeds],
