@@ -10,8 +10,8 @@ full runs; the processed statistics are in bench_vehicle_convergence.py).
 
     python benchmarks/bench_vehicle.py [--no-convergence] [--wheel LM]
 
-Target: >= 25x real time for the two scenarios together (76 s simulated in
-<= 3 s wall); aim 100x.
+Target: >= 50x real time for the two scenarios together (76 s simulated in
+<= 1.5 s wall); aim 100x.
 """
 
 from __future__ import annotations

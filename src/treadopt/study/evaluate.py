@@ -135,6 +135,30 @@ def critical_summary(hunting) -> dict | None:
             "n_runs": hunting.n_runs}
 
 
+def parallel_map(fn, jobs: list[tuple], workers: int, done=None) -> list:
+    """``[fn(*job) for job in jobs]``, in local processes if ``workers > 1``.
+
+    ``done(k)`` is called after each of the ``k`` finished jobs; the results
+    keep the order of ``jobs``.
+    """
+    done = done or (lambda k: None)
+    if workers <= 1 or len(jobs) <= 1:
+        out = []
+        for job in jobs:
+            out.append(fn(*job))
+            done(len(out))
+        return out
+    import multiprocessing
+    from concurrent.futures import as_completed
+
+    ctx = multiprocessing.get_context("spawn")  # safe next to threads (rich, dask)
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
+        futures = [pool.submit(fn, *job) for job in jobs]
+        for k, _ in enumerate(as_completed(futures), start=1):
+            done(k)
+        return [f.result() for f in futures]
+
+
 def _evaluate_all(jobs: list[tuple], workers: int, report: ProgressFn) -> list[ProfileOutcome]:
     """Run :func:`evaluate_profile` for every job (in local processes if workers > 1)."""
     names = [job[0] for job in jobs]
@@ -143,20 +167,6 @@ def _evaluate_all(jobs: list[tuple], workers: int, report: ProgressFn) -> list[P
         report(StudyProgress("evaluate", f"{k}/{len(jobs)} of " + ", ".join(names), k,
                              len(jobs)))
 
-    if workers <= 1 or len(jobs) <= 1:
-        out = []
-        for job in jobs:
-            out.append(evaluate_profile(*job))
-            done(len(out))
-        return out
-    import multiprocessing
-    from concurrent.futures import as_completed
-
-    ctx = multiprocessing.get_context("spawn")  # safe next to threads (rich, dask)
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
-        futures = [pool.submit(evaluate_profile, *job) for job in jobs]
-        for k, _ in enumerate(as_completed(futures), start=1):
-            done(k)
-        return [f.result() for f in futures]
+    return parallel_map(evaluate_profile, jobs, workers, done)
 
 

@@ -34,7 +34,12 @@ from treadopt.study.design import (
     _run_mpga,
     _run_nsga2,
 )
-from treadopt.study.evaluate import _design_wheel, _evaluate_all, seed_objective
+from treadopt.study.evaluate import (
+    _design_wheel,
+    _evaluate_all,
+    parallel_map,
+    seed_objective,
+)
 from treadopt.study.results import (
     OBJECTIVE_UNITS,
     CaseOutcome,
@@ -123,14 +128,7 @@ def _warnings(config: StudyConfig, study: ConicityStudyResult | None,
 
 def _objectives(jobs: list[tuple], workers: int) -> list[dict]:
     """:func:`seed_objective` of every ``(wheel, design)`` job (local processes if workers > 1)."""
-    if workers <= 1 or len(jobs) <= 1:
-        return [seed_objective(*job) for job in jobs]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    ctx = multiprocessing.get_context("spawn")  # safe next to threads (rich, dask)
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
-        return list(pool.map(seed_objective, *zip(*jobs, strict=True)))
+    return parallel_map(seed_objective, jobs, workers)
 
 
 def _with_seeds(design: ProfileDesignConfig, seeds) -> ProfileDesignConfig:
