@@ -75,7 +75,7 @@ def main() -> None:
         if r.status != "ok":
             print(f"    {r.message}")
     print(f"both scenarios: {total_sim:.1f} s in {total_wall:.2f} s = "
-          f"{total_sim / total_wall:.1f}x real time (target >= 25x, aim 100x)")
+          f"{total_sim / total_wall:.1f}x real time (target >= 50x, aim 100x)")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"peak resident memory of the process: {peak:.0f} MB")
 

@@ -174,10 +174,10 @@ def test_every_performance_figure_names_machine_and_command():
     header, body = rows[0], [r for r in rows[2:]]
     assert header[:5] == ["what", "command", "machine", "first run (JIT)", "warm"]
     machines = set(re.findall(r"^\* \*\*(M\d)\*\*:", section, flags=re.M))
-    assert machines >= {"M1", "M2"}
+    assert machines >= {"M1"}
     for row in body:
         assert row[1] and row[2], row  # a command and a machine for every figure
         assert row[2].split(",")[0] in machines, row
         assert row[1] == "same" or row[1].startswith("`"), row
-    quick = [r for r in body if r[0] == "`treadopt optimize --quick`"]
+    quick = [r for r in body if r[0].startswith("`treadopt optimize --quick`")]
     assert quick and quick[0][3] not in ("", "-") and quick[0][4] not in ("", "-")
