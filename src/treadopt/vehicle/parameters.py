@@ -12,7 +12,7 @@ says where its value comes from:
   scaled), marked "comparable bogie";
 * a value computed from others (the formula is in docs/vehicle-model.md §4);
 * an **assumption**, where no 转K2 value was found; its measured sensitivity
-  is in docs/vehicle-model.md §4 (ablation and sweep tables).
+  is in docs/vehicle-model.md §7 (ablation and one-at-a-time tables).
 
 No benchmark or check-case value (e.g. the Wickens suspended-wheelset
 stiffnesses) is a wagon default.  All values are SI (kg, m, N/m, N s/m,
@@ -46,7 +46,7 @@ from treadopt.errors import InputError
 _PAPER = "the paper, Table 2"
 _VTCM = "Zhai 2020 (VTCM freight-wagon set)"
 _BARBER = "comparable bogie: Barber truck (MBSim barbertruck.cpp)"
-_ASSUME = "assumption (no 转K2 value found; sensitivity in docs/vehicle-model.md §4)"
+_ASSUME = "assumption (no 转K2 value found; sensitivity in docs/vehicle-model.md §7.3)"
 
 
 def _p(default: float, unit: str, lo: float, hi: float, source: str, *, strict_lo=False):
