@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from treadopt.optimize.problem import ProfileDesignConfig
 from treadopt.study import pipeline
 from treadopt.study.config import StudyConfig
@@ -24,8 +26,9 @@ def test_seeds_on_which_lm_derails_are_replaced(monkeypatch):
     monkeypatch.setattr(pipeline, "_objectives", fake)
     config = StudyConfig(selection_seeds=10)
     ref = ProfileDesignConfig.from_best_conicity(1, runner=paper_scenarios(config))
-    seeds, skipped = pipeline._selection_seeds(config, None, ref, 2, lambda p: None)
+    seeds, skipped, lm_f = pipeline._selection_seeds(config, None, ref, 2, lambda p: None)
     assert seeds == (1, 2, 4, 5, 6, 7, 8, 10, 11, 12) and skipped == (3, 9)
+    assert lm_f == pytest.approx(0.5)  # the mean of the stand-in's per-seed f
     assert sorted(calls) == list(range(1, 13))  # nothing evaluated twice
     # the runner of the chosen seeds keeps every other option
     sel = pipeline._with_seeds(ref, seeds)
@@ -39,5 +42,5 @@ def test_selection_seeds_give_up_after_three_times_as_many(monkeypatch):
                         lambda jobs, workers: [{"status": "derailed", "f": None}] * len(jobs))
     config = StudyConfig(selection_seeds=4)
     ref = ProfileDesignConfig.from_best_conicity(1, runner=paper_scenarios(config))
-    seeds, skipped = pipeline._selection_seeds(config, None, ref, 1, lambda p: None)
-    assert seeds == () and skipped == tuple(range(1, 13))
+    seeds, skipped, lm_f = pipeline._selection_seeds(config, None, ref, 1, lambda p: None)
+    assert seeds == () and skipped == tuple(range(1, 13)) and lm_f is None

@@ -9,6 +9,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from treadopt import __version__
 from treadopt._atomic import check_output_dir, prepare_output_dir
 from treadopt.assess.conicity_study import (
@@ -140,8 +142,10 @@ def _with_seeds(design: ProfileDesignConfig, seeds) -> ProfileDesignConfig:
 
 
 def _selection_seeds(config: StudyConfig, baseline, reference: ProfileDesignConfig,
-                     workers: int, report: ProgressFn) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """The first ``selection_seeds`` seeds on which LM finishes both runs, and those skipped.
+                     workers: int, report: ProgressFn
+                     ) -> tuple[tuple[int, ...], tuple[int, ...], float | None]:
+    """The first ``selection_seeds`` seeds on which LM finishes both runs, those skipped,
+    and LM's f on the chosen seeds (the mean of its per-seed values; None without seeds).
 
     A track sample on which the reference tread itself derails (seed 9 of
     the paper scenarios: every tread tried leaves its contact table at the
@@ -151,6 +155,7 @@ def _selection_seeds(config: StudyConfig, baseline, reference: ProfileDesignConf
     n, first = config.selection_seeds, config.irregularity_seed
     ok: list[int] = []
     skipped: list[int] = []
+    f_ok: list[float] = []
     nxt = first
     while len(ok) < n and nxt < first + 3 * n:
         batch = list(range(nxt, min(nxt + n - len(ok), first + 3 * n)))
@@ -158,23 +163,29 @@ def _selection_seeds(config: StudyConfig, baseline, reference: ProfileDesignConf
         report(StudyProgress("evaluate", f"LM on selection seeds {batch[0]}-{batch[-1]}"))
         values = _objectives([(baseline, _with_seeds(reference, (k,))) for k in batch], workers)
         for k, v in zip(batch, values, strict=True):
-            (ok if v["status"] == "ok" else skipped).append(k)
-    return tuple(ok[:n]), tuple(skipped)
+            if v["status"] == "ok":
+                ok.append(k)
+                f_ok.append(float(v["f"]))
+            else:
+                skipped.append(k)
+    # seed_objective's f over these seeds is the same mean of the per-seed values
+    return tuple(ok), tuple(skipped), (float(np.mean(f_ok)) if f_ok else None)
 
 
 def _confirmed(config: StudyConfig, outcomes: dict[int, CaseOutcome],
                designs: dict[int, ProfileDesignConfig], baseline,
-               reference: ProfileDesignConfig, workers: int, report: ProgressFn
-               ) -> tuple[float, dict[int, tuple]]:
+               reference: ProfileDesignConfig, workers: int, report: ProgressFn,
+               lm_f: float | None = None) -> tuple[float, dict[int, tuple]]:
     """LM's f and each case's best ``selection_candidates`` re-evaluated on the selection seeds.
 
-    ``designs`` / ``reference`` carry the runner of the selection seeds.
+    ``designs`` / ``reference`` carry the runner of the selection seeds;
+    ``lm_f``: LM's f on them if already known (else LM is evaluated too).
     Returns LM's f and per case the confirmed ranking (x, f, values, GA f),
     sorted by the confirmed f; a candidate that fails a run there is left out.
     """
     cands = {c: (res.ranking or ((res.x, res.f, res.values),))[:config.selection_candidates]
              for c, res in outcomes.items() if res.feasible}
-    jobs = [(baseline, reference)]
+    jobs = [] if lm_f is not None else [(baseline, reference)]
     index = []
     for case, ranking in cands.items():
         for x, f, _ in ranking:
@@ -185,9 +196,10 @@ def _confirmed(config: StudyConfig, outcomes: dict[int, CaseOutcome],
     report(StudyProgress("evaluate", f"LM and {len(index)} candidates on "
                          f"{config.selection_seeds} selection seeds", 0, len(jobs)))
     values = _objectives(jobs, workers)
-    lm_f = values[0]["f"]
+    if lm_f is None:
+        lm_f, values = values[0]["f"], values[1:]
     out: dict[int, list] = {c: [] for c in cands}
-    for (case, x, ga_f), v in zip(index, values[1:], strict=True):
+    for (case, x, ga_f), v in zip(index, values, strict=True):
         if v["f"] is not None:
             terms = {k: v[k] for k in ("f1", "f2", "f3", "f4", "f5")}
             out[case].append((x, float(v["f"]), terms, float(ga_f)))
@@ -198,18 +210,19 @@ def _confirmed(config: StudyConfig, outcomes: dict[int, CaseOutcome],
 def _select(config: StudyConfig, outcomes: dict[int, CaseOutcome],
             designs: dict[int, ProfileDesignConfig], baseline, reference: ProfileDesignConfig,
             hunting: VehicleCriticalSpeed, required: float, workers: int,
-            report: ProgressFn) -> dict[int, Selection]:
+            report: ProgressFn, lm_f: float | None = None) -> dict[int, Selection]:
     """Des1 / Des2: the best candidates better than LM and stable to ``required`` m/s.
 
     With ``selection_seeds`` the candidates and LM are compared on those
-    seeds (``designs`` / ``reference`` carry their runner), else on the GA's.
+    seeds (``designs`` / ``reference`` carry their runner; ``lm_f`` is LM's
+    f there when known), else on the GA's.
     """
     confirmed = None
     if not any(res.feasible for res in outcomes.values()):
         lm_f = float("inf")
     elif config.selection_seeds:
         lm_f, confirmed = _confirmed(config, outcomes, designs, baseline, reference, workers,
-                                     report)
+                                     report, lm_f)
     else:
         report(StudyProgress("evaluate", "LM objective for the design selection"))
         lm_f = seed_objective(baseline, reference)["f"]
@@ -386,14 +399,16 @@ def run_study(
                                                  config.creep_law)
     critical = hunting if config.critical_speeds else None
     skipped_seeds: tuple[int, ...] = ()
+    lm_selection_f = None
     if config.selection_seeds and any(res.feasible for res in outcomes.values()):
         # the decision and the final figures on the selection seeds
-        seeds, skipped_seeds = _selection_seeds(config, baseline, reference, workers, report)
+        seeds, skipped_seeds, lm_selection_f = _selection_seeds(config, baseline, reference,
+                                                                workers, report)
         if seeds:
             designs = {c: _with_seeds(d, seeds) for c, d in designs.items()}
             reference = _with_seeds(reference, seeds)
     selections = _select(config, outcomes, designs, baseline, reference, hunting, required,
-                         workers, report)
+                         workers, report, lm_selection_f)
     timings["selection_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     jobs = [("LM" if config.wheel == "LM" else Path(config.wheel).stem, baseline, reference,
