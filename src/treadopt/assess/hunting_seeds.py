@@ -55,6 +55,7 @@ import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from treadopt.assess._io import json_safe, write_json_atomic
@@ -303,7 +304,7 @@ class SeedCriticalSpeed:
     def v50_fit(self) -> float | None:
         """Crossing of the fitted logistic share curve (:func:`logistic_crossing`),
         m/s; None unless the share crosses 0.5 inside the speeds tried."""
-        fit = self._fit()
+        fit = self._fit
         return None if fit is None else fit[0]
 
     @property
@@ -311,7 +312,9 @@ class SeedCriticalSpeed:
         """The "median" statistic: ``v50_fit``, else ``v50``, m/s."""
         return self.v50_fit if self.v50_fit is not None else self.v50
 
+    @cached_property
     def _fit(self) -> tuple[float, float] | None:
+        # one maximum-likelihood fit per result (critical_speed, to_dict ... read it)
         if self.v50_bound != "bracketed":
             return None
         runs = [r for lv in self.levels for r in lv.runs]
@@ -400,7 +403,7 @@ class SeedCriticalSpeed:
             "v_any_kmh": kmh(self.v_any), "v_any_bound": self.v_any_bound,
             "v50_kmh": kmh(self.v50), "v50_bound": self.v50_bound,
             "v50_fit_kmh": kmh(self.v50_fit),
-            "v50_fit_scale_kmh": None if self._fit() is None else self._fit()[1] * 3.6,
+            "v50_fit_scale_kmh": None if self._fit is None else self._fit[1] * 3.6,
             "v_any_ideal_kmh": kmh(self.v_any_ideal), "v50_ideal_kmh": kmh(self.v50_ideal),
             "v_fail_kmh": kmh(self.v_fail),
             "windows_kmh": [[a * 3.6, b * 3.6] for a, b in self.windows],
