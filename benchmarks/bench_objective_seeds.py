@@ -3,7 +3,8 @@
 For LM and two designs (by default the quick study's Des1 and its best
 case-2 tread, on the Z1, Z2 of the cones 0.032 and 0.096 it used), runs the paper's two
 scenarios (600 m straight, R800 line, US class 5, 90 km/h; treadopt's
-``paper-straight`` / ``paper-curve``) on the irregularity seeds 1..M and
+``paper-straight`` / ``paper-curve``, the straight read from the curve run as
+the GA does) on the irregularity seeds 1..M and
 prints, per profile, the mean, standard deviation and standard error of f
 and f1-f5; the LM - design differences (unpaired, and paired on the common
 seeds); the N that makes the standard error of f at most a quarter of the
@@ -34,7 +35,7 @@ from treadopt.assess.objective import paper_objective
 from treadopt.optimize.problem import ProfileDesignConfig, design_profile
 from treadopt.profiles import library
 from treadopt.study.scenarios import curving_section
-from treadopt.vehicle import run_scenario, wagon_contact
+from treadopt.vehicle import run_scenario, run_scenarios, wagon_contact
 
 NAMES = ("f", "f1", "f2", "f3", "f4", "f5")
 #: Designs of ``treadopt optimize --quick`` on the built-in defaults, mm, with the
@@ -59,16 +60,13 @@ def job(args):
     contact = wagon_contact(wheel, library.get("CN60"))
     lift_limit = flange_lift_limit(wheel) if lift is None else lift
     t0 = time.perf_counter()
-    runs, step = [], None
-    for name in ("paper-straight", "paper-curve"):
-        kw = dict(contact=contact, seed=seed, length_scale=scale, lift_limit=lift_limit)
-        r = run_scenario(name, **kw, **({"step": step} if step else {}))
-        if halve and step is None:
-            step = r.info["step_s"] / 2.0
-            r = run_scenario(name, step=step, **kw)
-        if r.status != "ok":
-            return spec[0], seed, halve, None, time.perf_counter() - t0
-        runs.append(r)
+    kw = dict(contact=contact, seed=seed, length_scale=scale, lift_limit=lift_limit)
+    if halve:  # half the default step (that of the curve run, which the straight is read from)
+        kw["step"] = run_scenario("paper-curve", distance=1.0, **kw).info["step_s"] / 2.0
+    # as the GA runs them: the straight read from the curve run (run_scenarios)
+    runs = run_scenarios(("paper-straight", "paper-curve"), **kw)
+    if any(r.status != "ok" for r in runs):
+        return spec[0], seed, halve, None, time.perf_counter() - t0
     obj = paper_objective(runs[0], runs[1], curve_section=curving_section(scale))
     return spec[0], seed, halve, np.r_[obj.f, obj.terms], time.perf_counter() - t0
 

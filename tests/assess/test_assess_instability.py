@@ -181,13 +181,22 @@ def test_subcritical_run_is_stable(lm_run):
     assert out.hunting_class == "stable" and out.verdict == "decaying"
 
 
-def test_far_above_critical_speed_hunts(lm_run):
-    # LM at 200 km/h, far above the seed ensemble's onset (147 km/h any seed, 192 km/h
-    # median; docs/critical-speed.md): a sustained ~3 Hz bogie limit cycle beyond the
-    # 3 mm tread range (found: 3.9 mm on seed 1)
-    out = HuntingClassifier().classify_run(lm_run(200 / 3.6, 1))
-    assert out.hunting_class == "bogie_hunting" and "sustained_amplitude" in out.criteria
-    assert 3e-3 < out.amplitude < 9e-3 and 2.0 < out.frequency < 4.0
+@pytest.fixture(scope="module")
+def lm_kink_run():
+    # the 15 mm kink instead of random track: no irregularity seed to make the
+    # outcome of one run a matter of chance (found the same at 1 and 0.5 x the step)
+    return VehicleHuntingRun(library.get("LM"), library.get("CN60"), excited_length=150.0,
+                             ideal_length=250.0, seed="kink")
+
+
+def test_far_above_critical_speed_hunts(lm_kink_run):
+    # LM at 220 km/h, far above the seed ensemble's onset (150-160 km/h any seed,
+    # 183 km/h fitted median; docs/critical-speed.md): a sustained limit cycle
+    # from flange to flange on ideal track (found: 9.6 mm, 5.6 Hz at either step)
+    out = HuntingClassifier().classify_run(lm_kink_run(220 / 3.6))
+    assert out.hunting_class in ("bogie_hunting", "flange_to_flange") and not out.failed
+    assert "sustained_amplitude" in out.criteria
+    assert 5e-3 < out.amplitude < 15e-3 and 2.0 < out.frequency < 8.0
 
 
 def test_cone_far_above_its_critical_speed_hunts():
@@ -209,10 +218,11 @@ def test_run_that_derails_on_the_excited_part(lm_run):
     assert out.criteria[0] in ("derailment", "lift_beyond_flange", "flange_climb")
 
 
-def test_classifier_in_the_speed_search(lm_run):
-    res = find_critical_speed(lm_run, 140 / 3.6, 200 / 3.6, tolerance=30 / 3.6,
+def test_classifier_in_the_speed_search(lm_kink_run):
+    res = find_critical_speed(lm_kink_run, 140 / 3.6, 220 / 3.6, tolerance=40 / 3.6,
                               detector=HuntingClassifier())
-    # computed: 140 km/h stable, 200 km/h bogie hunting, 170 km/h decides the bracket
+    # computed (the same at 1 and 0.5 x the step): 140 km/h stable, 220 km/h
+    # flange to flange, 180 km/h bogie hunting (3.4 mm), 160 km/h stable
     assert res.bound == "bracketed"
     assert {e.hunting_class for e in res.evidence} <= set(CLASSES)
     assert any(e.hunting_class == "bogie_hunting" for e in res.evidence)

@@ -31,7 +31,7 @@ from treadopt.optimize.problem import (
     evaluate_design,
 )
 from treadopt.profiles import library
-from treadopt.vehicle import run_scenario, wagon_contact
+from treadopt.vehicle import run_scenarios, wagon_contact
 
 P_WHEEL = static_axle_load(17500.0 + 2 * (2 * 373.5 + 373.5 + 2 * 1154.0), 4) / 2
 FS = 200.0  # paper Table 1 sampling frequency [Hz]
@@ -291,8 +291,9 @@ def test_real_vehicle_evaluation_matches_direct_runs(base1, lam1):
     assert ev.status == "ok" and np.isfinite(ev.f)
     wheel = design_profile(FEASIBLE_1, cfg)
     contact = wagon_contact(wheel, library.get("CN60"))
-    runs = [run_scenario(name, contact=contact, length_scale=0.3)
-            for name in ("paper-straight", "paper-curve")]
+    # the straight is read from the curve run (vehicle.run_scenarios), as the GA does
+    runs = run_scenarios(("paper-straight", "paper-curve"), contact=contact, length_scale=0.3)
+    assert runs[0].info["read_from"] == "paper-curve"
     ref = paper_objective(*runs)
     assert ev.f == ref.f
     np.testing.assert_array_equal([ev.f1, ev.f2, ev.f3, ev.f4, ev.f5], ref.terms)

@@ -27,12 +27,11 @@ from treadopt.track.irregularity import ideal
 class IdealTrackRunner(ScenarioRunner):
     """The scaled paper lines on ideal track (deterministic, fast; not the paper's runs)."""
 
-    def __call__(self, scenario, contact):
+    def run_all(self, scenarios, contact):
         from treadopt.vehicle.simulate import simulate
 
-        line = self.line(scenario)
-        return simulate(None, None, None, line, ideal(line.length + 50.0), self.speed,
-                        contact=contact)
+        return [simulate(None, None, None, line, ideal(line.length + 50.0), self.speed,
+                         contact=contact) for line in map(self.line, scenarios)]
 
 
 @pytest.fixture(scope="module")

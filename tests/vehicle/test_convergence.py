@@ -11,6 +11,7 @@ where that perturbation changes nothing, with the assessment's processing.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from treadopt.vehicle import run_scenario
 from treadopt.vehicle.simulate import MAX_STEP
@@ -43,7 +44,7 @@ def _assessed(result):
     """Processed maxima of Q, P, Q/P, dP/P, H and RMS of Q, P, wheelset lateral
     acceleration, H: what treadopt.assess evaluates (the wheelset acceleration
     enters f1 as an RMS; its 2 m block maximum is dominated by > 20 Hz flange
-    impact content and changes by 1.05 % at 0.5 ms, see the docs)."""
+    impact content, see the docs)."""
     ch = result.channels
     d = result.distance
     q, p = ch["wheel_lateral_force"], ch["wheel_vertical_force"]
@@ -62,10 +63,13 @@ def _assessed(result):
 def test_halving_the_step_changes_assessed_quantities_below_one_percent(lm_cn60):
     # acceptance criterion (docs/vehicle-model.md §5): < 1 % change of the
     # GB/T 5599 processed maxima and RMS when the step halves, first 150 m of
-    # paper-straight (computed: 0.5 -> 0.25 ms changes them by < 0.6 %)
+    # paper-straight (computed: 0.833 -> 0.417 ms changes them by 0.28 %)
     coarse = run_scenario("paper-straight", contact=lm_cn60, distance=150.0)  # default step
     h = coarse.info["step_s"]
-    assert h == MAX_STEP == 5e-4  # automatic step at 90 km/h (simulate.automatic_step)
+    # automatic step at 90 km/h: the creep limit (simulate.automatic_step, 0.96 ms
+    # for LM/CN60) below MAX_STEP, rounded down to divide the 5 ms output period
+    assert h < MAX_STEP
+    assert h == pytest.approx(1.0 / 1200.0, rel=1e-12)
     fine = run_scenario("paper-straight", contact=lm_cn60, distance=150.0, step=h / 2)
     assert coarse.status == fine.status == "ok"
     rel = np.abs(_assessed(coarse) / _assessed(fine) - 1.0)

@@ -51,6 +51,7 @@ from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.simulate import simulate
 
 __all__ = [
+    "HUNTING_MAX_STEP",
     "HuntingRun",
     "HuntingModel",
     "OscillationVerdict",
@@ -572,6 +573,12 @@ HUNTING_CHANNELS = (
 )
 
 
+#: Largest RK4 step [s] of the hunting and ramp-down runs.  Their limit cycles
+#: run from flange to flange at up to 250 km/h; at the vehicle model's 1 ms the
+#: fitted median critical speed of the 0.107 cone moved 8.5 km/h against 0.5 ms
+#: (more than the study's 5 km/h tolerance), at 0.5 ms halving moves it <= 3.5
+#: km/h (docs/critical-speed.md §4, bench_critical_speed_seeds.py --robust).
+HUNTING_MAX_STEP = 5.0e-4
 #: Contact data kept per process for the hunting runs (content-keyed): a seed
 #: ensemble runs the same wheel many times and the tables cost ~0.15 s each.
 CONTACT_CACHE_SIZE = 4
@@ -649,7 +656,8 @@ class VehicleHuntingRun:
         for LM).  A lift above 5 mm that stays below it is a safety event
         of the classifier, not a stop.
     step_scale : float, factor on the vehicle model's automatic RK4 step
-        (0.5 = step halving, for the robustness check).
+        bounded by :data:`HUNTING_MAX_STEP` (0.5 = step halving, for the
+        robustness check).
     perturbation : float, relative change of the excitation (the
         irregularity is multiplied by ``1 + perturbation``); 1e-9 probes the
         sensitivity to the initial state of the ideal-track part.
@@ -713,9 +721,8 @@ class VehicleHuntingRun:
                           lateral_left=irr.lateral_left * k, lateral_right=irr.lateral_right * k)
         wagon = WagonParameters() if self.wagon is None else self.wagon
         contact = hunting_contact(self.wheel, self.rail, wagon)
-        step = None
-        if self.step_scale != 1.0:
-            step = self.step_scale * min(automatic_step(wagon, c, float(speed)) for c in contact)
+        step = self.step_scale * min(automatic_step(wagon, c, float(speed), HUNTING_MAX_STEP)
+                                     for c in contact)
         res = simulate(wagon, None, None, line, irr, float(speed), contact=contact,
                        creep_law=self.creep_law, lift_limit=self._lift_limit(), step=step)
         n = res.time.size

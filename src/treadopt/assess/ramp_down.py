@@ -52,7 +52,12 @@ from pathlib import Path
 import numpy as np
 
 from treadopt.assess._io import json_safe, write_json_atomic
-from treadopt.assess.hunting import flange_lift_limit, hunting_contact, last_oscillation
+from treadopt.assess.hunting import (
+    HUNTING_MAX_STEP,
+    flange_lift_limit,
+    hunting_contact,
+    last_oscillation,
+)
 from treadopt.assess.instability import AMPLITUDE_LIMIT
 from treadopt.assess.safety import axle_lateral_force, prudhomme_limit
 from treadopt.assess.signals import butter_bandpass, sliding_mean_distance
@@ -205,7 +210,8 @@ class VehicleRampDown:
     tail : float, m, at ``v_end`` after the ramp.
     lift_limit : float or None, m (None: the wheel's flange height).
     amplitude_floor : float, m, of the envelope reading.
-    step_scale : factor on the automatic step.
+    step_scale : factor on the automatic step (bounded by
+        :data:`treadopt.assess.hunting.HUNTING_MAX_STEP`).
     """
 
     wheel: Profile
@@ -263,9 +269,8 @@ class VehicleRampDown:
             irr = synthesize(self.spectrum, self.excited_length, int(self.seed))
         profile = SpeedProfile.deceleration(self.v_start, self.v_end, ramp_at, self.rate)
         contact = hunting_contact(self.wheel, self.rail, wagon)
-        step = None
-        if self.step_scale != 1.0:
-            step = self.step_scale * min(automatic_step(wagon, c, self.v_end) for c in contact)
+        step = self.step_scale * min(automatic_step(wagon, c, self.v_end, HUNTING_MAX_STEP)
+                                     for c in contact)
         lift = flange_lift_limit(self.wheel) if self.lift_limit is None else self.lift_limit
         t0 = _time.perf_counter()
         res = simulate(wagon, None, None, line, irr, profile, contact=contact,

@@ -29,7 +29,7 @@ from treadopt.limits import SPEED_MAX_KMH, SPEED_RANGE_TEXT
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
 from treadopt.track import Circular, Line, Transition, presets
-from treadopt.vehicle import run_scenario, wagon_contact
+from treadopt.vehicle import run_scenarios, wagon_contact
 from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.result import SimulationResult
 from treadopt.vehicle.scenarios import get_scenario, scaled_line
@@ -121,7 +121,8 @@ def run_paper_scenarios(
     wheel, rail : profile names or Profiles.
     wagon : WagonParameters (default the paper's wagon).
     scenarios : PaperScenarios (default the paper's settings).
-    progress : optional callback ``(run_name, fraction)``.
+    progress : optional callback ``(run_name, fraction)``; one run, named
+        ``"straight + curve"`` (the straight is read from the curve run).
 
     Returns
     -------
@@ -130,14 +131,12 @@ def run_paper_scenarios(
     sc = scenarios or PaperScenarios()
     w, r = _profile(wheel), _profile(rail)
     contact = wagon_contact(w, r, wagon=wagon)
-    out = []
-    for name, label in ((_STRAIGHT, "straight"), (_CURVE, "curve")):
-        cb = None if progress is None else (lambda f, n=label: progress(n, f))
-        out.append(
-            run_scenario(name, speed=sc.speed, seed=sc.seed, wagon=wagon,
-                         length_scale=sc.length_scale, contact=contact, progress=cb)
-        )  # fmt: skip
-    return out[0], out[1]
+    # one run: the straight scenario is the curve line's lead straight
+    cb = None if progress is None else (lambda f: progress("straight + curve", f))
+    straight, curve = run_scenarios((_STRAIGHT, _CURVE), speed=sc.speed, seed=sc.seed,
+                                    wagon=wagon, length_scale=sc.length_scale,
+                                    contact=contact, progress=cb)
+    return straight, curve
 
 
 def _axle_load(wagon: WagonParameters | None) -> float:

@@ -152,9 +152,9 @@ def register(app: typer.Typer) -> None:
             params = wagon_from_option(wagon)
             check_output_dir(out, "--out")
             with _progress() as bar:
-                tasks = {
-                    n: bar.add_task(f"simulating {n}", total=1.0) for n in ("straight", "curve")
-                }
+                # one run: the straight is the curve line's lead straight
+                tasks = {"straight + curve": bar.add_task("simulating straight + curve",
+                                                          total=1.0)}
                 result = assess_profile(
                     wheel, rail, params, scenarios=sc, processing=processing,
                     progress=lambda name, f: bar.update(tasks[name], completed=f),

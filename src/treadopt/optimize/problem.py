@@ -58,7 +58,7 @@ from treadopt.optimize.base import OK, EvaluationBatch, check_bounds
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
 from treadopt.profiles.parametric import case1_profile, case2_profile
-from treadopt.vehicle import run_scenario, wagon_contact
+from treadopt.vehicle import run_scenarios, wagon_contact
 
 __all__ = [
     "PAPER_BEST_CONICITY",
@@ -145,7 +145,10 @@ class VehicleScenarios:
     ``lift_limit="flange_height"`` stops a run only when a wheel lifts by
     more than its flange height (EN 15313 Sh: the flange is then above the
     rail head), not at the vehicle model's default 5 mm (the EN 14363
-    twist-test limit, a safety figure rather than a derailment).
+    twist-test limit, a safety figure rather than a derailment).  The
+    straight scenario is read from the curve run's lead straight
+    (:func:`treadopt.vehicle.run_scenarios`, option ``share_lead``, default
+    True): one run per seed instead of two.
 
     Attributes
     ----------
@@ -180,13 +183,11 @@ class VehicleScenarios:
             options["lift_limit"] = flange_lift_limit(wheel)
         contact = wagon_contact(wheel, rail, geometry=geometry, wagon=options.get("wagon"))
         if seeds is None:
-            for name in scenarios:
-                yield run_scenario(name, contact=contact, **options)
+            yield from run_scenarios(scenarios, contact=contact, **options)
             return
         options.pop("seed", None)
         for seed in seeds:
-            for name in scenarios:
-                yield run_scenario(name, contact=contact, seed=int(seed), **options)
+            yield from run_scenarios(scenarios, contact=contact, seed=int(seed), **options)
 
 
 @dataclass(frozen=True)

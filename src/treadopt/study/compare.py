@@ -127,11 +127,13 @@ class ScenarioRunner:
 
         return wagon_contact(wheel, rail, wagon=self.wagon)
 
-    def __call__(self, scenario: str, contact):
-        from treadopt.vehicle.scenarios import run_scenario
+    def run_all(self, scenarios, contact):
+        """Runs of ``scenarios`` in order; a lead straight is read from the
+        longer run (:func:`treadopt.vehicle.scenarios.run_scenarios`)."""
+        from treadopt.vehicle.scenarios import run_scenarios
 
-        return run_scenario(scenario, contact=contact, speed=self.speed, seed=self.seed,
-                            wagon=self.wagon, length_scale=self.length_scale)
+        return run_scenarios(scenarios, contact=contact, speed=self.speed, seed=self.seed,
+                             wagon=self.wagon, length_scale=self.length_scale)
 
 
 @dataclass(frozen=True)
@@ -254,11 +256,10 @@ def compare_profiles(
         except TreadoptError:  # e.g. no zero crossing of delta r: reported as missing
             conicity = None
         contact = runner.contact(wheel, rail_prof)
-        runs = {}
-        for scenario, tag in zip(SCENARIOS, ("straight", "curve"), strict=True):
-            say(f"{name}: {scenario}")
-            runs[tag] = runner(scenario, contact)
-            runs[tag].save_npz(run_dir / "sim" / f"{name}_{tag}.npz")
+        say(f"{name}: {' + '.join(SCENARIOS)}")
+        runs = dict(zip(("straight", "curve"), runner.run_all(SCENARIOS, contact), strict=True))
+        for tag, run in runs.items():
+            run.save_npz(run_dir / "sim" / f"{name}_{tag}.npz")
         obj = paper_objective(runs["straight"], runs["curve"], curve_section=curving)
         objective = {"f": _finite_or_none(obj.f),
                      **{f"f{i + 1}": _finite_or_none(v) for i, v in enumerate(obj.terms)},

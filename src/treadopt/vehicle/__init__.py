@@ -19,7 +19,14 @@ from treadopt.vehicle.contact_data import (
 )
 from treadopt.vehicle.parameters import Wagon, WagonParameters
 from treadopt.vehicle.result import SimulationResult
-from treadopt.vehicle.scenarios import SCENARIOS, run_scenario, scenario_inputs, scenario_names
+from treadopt.vehicle.scenarios import (
+    SCENARIOS,
+    lead_length,
+    run_scenario,
+    run_scenarios,
+    scenario_inputs,
+    scenario_names,
+)
 from treadopt.vehicle.simulate import simulate, wagon_contact
 from treadopt.vehicle.speed import SpeedProfile
 from treadopt.vehicle.wagons import get_wagon, wagon_names
@@ -34,9 +41,11 @@ __all__ = [
     "conical_contact",
     "contact_for_profiles",
     "get_wagon",
+    "lead_length",
     "load_wagon",
     "prepare_contact",
     "run_scenario",
+    "run_scenarios",
     "save_wagon",
     "scenario_inputs",
     "scenario_names",

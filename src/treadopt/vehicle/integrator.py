@@ -1,12 +1,12 @@
 """Fixed-step explicit integration of the wagon model (numba).
 
-Classical fourth-order Runge-Kutta with a fixed step (default 0.5 ms, see
-docs/vehicle-model.md for the convergence study).  The stiffest modes of the
+Classical fourth-order Runge-Kutta with a fixed step (default at most
+1 ms, see docs/vehicle-model.md §5 for the convergence study).  The stiffest modes of the
 model are the wheelset spin perturbation under longitudinal creep
 (eigenvalue about -2 f11 r0^2 / (I_y V), ~ -1.4e3 1/s at 25 m/s) and the
 wheelset bounce on the Hertz springs (~1.3e3 rad/s); RK4's real and
-imaginary stability limits (|h lambda| < 2.78 / 2.83) then allow h <= 2 ms,
-and 0.5 ms keeps the phase error of the 200 Hz bounce mode below 0.1 %.
+imaginary stability limits (|h lambda| < 2.78 / 2.83) then allow h <= 2 ms;
+accuracy sets the default (simulate.automatic_step).
 
 The elasto-slip sliders are integrated with the state by the same RK4
 stages (rate form of the Coulomb flow rule, equations.slip_rate2) and

@@ -58,6 +58,27 @@ class SimulationResult:
         return (f"SimulationResult(status={self.status!r}, n={self.time.size}, "
                 f"speed={self.speed:.3f} m/s, channels={len(self.channels)})")
 
+    def head(self, distance: float) -> SimulationResult:
+        """The samples up to car-body position ``distance`` [m] (inclusive).
+
+        A run that stopped before ``distance`` keeps its status and message;
+        one that went past it is ``"ok"`` over the part returned.  Used to
+        read a scenario that is the first part of a longer one from the
+        longer run (:func:`treadopt.vehicle.scenarios.run_scenarios`).
+        """
+        if not (np.isfinite(distance) and distance > 0.0):
+            raise InputError("distance", distance, "> 0 m")
+        n = int(np.searchsorted(self.distance, distance + 1e-9, side="right"))
+        reached = n < self.distance.size or (self.ok and n > 0)
+        status, message = ("ok", "ok") if reached else (self.status, self.message)
+        return SimulationResult(
+            time=self.time[:n].copy(), distance=self.distance[:n].copy(), status=status,
+            message=message, speed=self.speed, sample_rate=self.sample_rate,
+            channels={k: v[:n].copy() for k, v in self.channels.items()},
+            units=dict(self.units), static_wheel_load=self.static_wheel_load.copy(),
+            info=dict(self.info),
+        )
+
     # ------------------------------------------------------------------ files
     def save_npz(self, path) -> Path:
         """Write the result to ``path`` (.npz; atomic temp file + os.replace)."""

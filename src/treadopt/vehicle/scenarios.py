@@ -5,7 +5,10 @@
   transition, 500 m R800 with 100 mm cant, 100 m transition; left-hand),
   FRA class 5 irregularity, 90 km/h.
 
-Both sample at 200 Hz.  The irregularity is ``treadopt.track.synthesize``
+Both sample at 200 Hz.  ``paper-straight`` is the first 600 m of
+``paper-curve`` (same spectrum, speed and rate, and with one seed the same
+irregularity there: the harmonics do not depend on the sample length), so
+:func:`run_scenarios` reads it from the curve run instead of running it.  The irregularity is ``treadopt.track.synthesize``
 of the ``"fra5"`` spectrum over the line length with the given seed, all four
 channels (vertical profile, cross-level, alignment and gauge; the gauge
 spectrum equals the cross-level one in the form of the FRA six-class spectra
@@ -159,3 +162,75 @@ def run_scenario(
     result.info["seed"] = str(seed)
     result.info["gauge_irregularity"] = str(gauge_irregularity)
     return result
+
+
+def lead_length(name: str, host: str, length_scale: float = 1.0) -> float | None:
+    """Length [m] of scenario ``name`` if it is the first part of ``host``, else None.
+
+    It is when ``name``'s line is one straight that ``host``'s line begins
+    with (a straight at least as long) and both have the same spectrum,
+    speed and output rate.  Run on one seed, ``name`` and the start of
+    ``host`` then see the same track: the harmonic irregularity sample
+    (:func:`treadopt.track.synthesize`) does not depend on its length.
+    """
+    a, b = get_scenario(name), get_scenario(host)
+    if name == host or (a.spectrum, a.speed, a.output_rate) != (b.spectrum, b.speed, b.output_rate):
+        return None
+    la = scaled_line(presets.get(a.line), length_scale)
+    lb = scaled_line(presets.get(b.line), length_scale)
+    if len(la.sections) != 1 or not isinstance(la.sections[0], Straight):
+        return None
+    first = lb.sections[0]
+    if not isinstance(first, Straight) or first.length < la.length:
+        return None
+    return float(la.length)
+
+
+def run_scenarios(names, wheel=None, rail=None, *, share_lead: bool = True,
+                  **kwargs) -> list[SimulationResult]:
+    """Run several named scenarios with one set of options, in the order given.
+
+    With ``share_lead`` a scenario that is the first part of another one in
+    ``names`` (:func:`lead_length`; ``paper-straight`` of ``paper-curve``)
+    is read from that run (:meth:`SimulationResult.head`) instead of being
+    run: the two coincide sample for sample until the leading wheelset
+    nears the end of the shorter line (measured: to 586 of 600 m), and
+    beyond it the longer run's wheelsets see the sampled irregularity
+    instead of its reflected continuation.  Its ``info["read_from"]``
+    names the run.  Options that cut the recording (``distance``,
+    ``duration``, ``x_start``) switch the sharing off.
+
+    Parameters
+    ----------
+    names : sequence of scenario names.
+    wheel, rail, **kwargs : as for :func:`run_scenario`.
+    share_lead : read lead scenarios from the longer run (default True).
+    """
+    names = [str(n) for n in names]
+    if not isinstance(share_lead, bool):
+        raise InputError("share_lead", share_lead, "True or False")
+    cut = any(kwargs.get(k) is not None for k in ("distance", "duration")) or kwargs.get("x_start")
+    scale = kwargs.get("length_scale", 1.0)
+    host_of = {}
+    if share_lead and not cut:
+        for n in names:
+            for h in names:
+                length = lead_length(n, h, scale)
+                if length is not None and h not in host_of:
+                    host_of[n] = (h, length)
+                    break
+    runs = {}
+    for n in names:
+        if n not in host_of and n not in runs:
+            runs[n] = run_scenario(n, wheel, rail, **kwargs)
+    out = []
+    for n in names:
+        if n in host_of:
+            host, length = host_of[n]
+            r = runs[host].head(length)
+            r.info["scenario"] = n
+            r.info["read_from"] = host
+            out.append(r)
+        else:
+            out.append(runs[n])
+    return out

@@ -46,9 +46,10 @@ from treadopt.vehicle.speed import SpeedProfile, as_profile, pack_profile
 from treadopt.vehicle.track_input import sample_track, station_offsets
 
 #: Largest integration step [s] (docs/vehicle-model.md §5, convergence study:
-#: at 1 ms the GB/T 5599 maxima of the first 150 m of paper-straight are still
-#: 2-3 % off, at 0.5 ms < 0.6 %).
-MAX_STEP = 5.0e-4
+#: at 90 km/h the creep limit of automatic_step (0.96 ms) decides and the runs
+#: use 1/1200 s; halving it changes the seed-ensemble means and 90 % quantiles
+#: of f and f1-f5 by <= 0.5 % and the GB/T 5599 maxima of 150 m by 0.3 %).
+MAX_STEP = 1.0e-3
 #: |h lambda| kept for the stiffest creep mode: a quarter of RK4's real-axis
 #: limit 2.78 (at half the limit the creep-mode truncation error was ~2 %).
 CREEP_STEP_FACTOR = 0.7
@@ -91,12 +92,13 @@ def wagon_contact(
     return out
 
 
-def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: float) -> float:
-    """RK4 step [s] for the stiffest creep mode of the wagon at ``speed``.
+def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: float,
+                   max_step: float = MAX_STEP) -> float:
+    """RK4 step [s] for the stiffest creep mode of the wagon at ``speed``, at most ``max_step``.
 
     The spin perturbation of a wheelset under longitudinal creep decays at
     2 f11 r0^2 / (I_y V) and its lateral motion at 2 f22 / (m V) (1/s; f at
-    the static wheel load): h = min(MAX_STEP, 0.7 / lambda_max), a quarter of
+    the static wheel load): h = min(max_step, 0.7 / lambda_max), a quarter of
     the RK4 real-axis stability limit (accuracy, not stability, sets it).
 
     References
@@ -114,7 +116,9 @@ def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: floa
     f22 = contact.array[i0, :, CT_F22].max() * n23
     lam = max(2.0 * f11 * wagon.wheel_radius**2 / (wagon.wheelset_spin_inertia * speed),
               2.0 * f22 / (wagon.wheelset_mass * speed))
-    return min(MAX_STEP, CREEP_STEP_FACTOR / lam)
+    if not (math.isfinite(max_step) and 1e-6 <= max_step <= 2e-3):
+        raise InputError("max_step", max_step, "[1e-6, 2e-3] s")
+    return min(max_step, CREEP_STEP_FACTOR / lam)
 
 
 def _check_inputs(wagon, line, irregularity, output_rate, step, lead_in):
