@@ -569,3 +569,40 @@ def test_profile_design_problem_front(profile_problem):
     k = res.value_names.index("conicity")
     np.testing.assert_allclose(table.data[0, -2], point.values[k])  # best row first
     assert res.history.feasible_share[0] < 1.0  # computed: random Table 4 designs often fail g1
+
+
+# -- seeded initial designs -----------------------------------------------------------
+
+
+def sliver(X):
+    """Feasible only within 1e-6 of x1 = 0.5 (like design case 2, a sliver of its box)."""
+    return (np.abs(X[:, 0] - 0.5) - 1e-6)[:, None]
+
+
+def sliver_problem() -> MultiObjectiveVectorProblem:
+    return MultiObjectiveVectorProblem(constr, np.array([0.1, 0.0]), np.array([1.0, 5.0]),
+                                       ("x1", "x2"), ("f1", "f2"), sliver,
+                                       infeasible_status="infeasible:g")
+
+
+def test_initial_designs_start_the_population():
+    # a random start of 8 in the box misses the sliver (probability 8 * 2e-6 / 0.9)
+    plain = run_nsga2(sliver_problem(), pop_size=8, n_gen=2, seed=1, objectives=CONSTR_SPEC)
+    assert not plain.feasible.any()
+    seeded = run_nsga2(sliver_problem(), pop_size=8, n_gen=2, seed=1, objectives=CONSTR_SPEC,
+                       initial=np.array([[0.5, 2.0]]))
+    assert seeded.feasible.any() and seeded.history.feasible_share[0] == pytest.approx(1 / 8)
+    np.testing.assert_allclose(seeded.X[seeded.feasible][:, 0], 0.5, atol=1e-6)
+    again = run_nsga2(sliver_problem(), pop_size=8, n_gen=2, seed=1, objectives=CONSTR_SPEC,
+                      initial=np.array([[0.5, 2.0]]))
+    assert_same_front(seeded, again)
+
+
+@pytest.mark.parametrize("initial, name", [
+    (np.zeros((9, 2)) + 0.5, "initial"),         # more designs than pop_size = 8
+    (np.array([[0.5, 2.0, 1.0]]), "initial"),   # 3 values for 2 variables
+    (np.array([[0.05, 2.0]]), r"initial\[0, 0\]"),  # x1 below its bound 0.1
+])
+def test_bad_initial_designs(initial, name):
+    with pytest.raises(InputError, match=name):
+        run_nsga2(sliver_problem(), pop_size=8, n_gen=1, seed=1, initial=initial)

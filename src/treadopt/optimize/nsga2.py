@@ -857,14 +857,39 @@ def _check_int(name: str, value: Any, low: int) -> int:
     return int(value)
 
 
+def _initial_sample(initial: Any, lower: np.ndarray, upper: np.ndarray, pop_size: int,
+                    seed: int) -> np.ndarray | None:
+    """Initial population with the designs ``initial`` in its first rows, the
+    others uniform in the bounds (from ``seed``); None without designs."""
+    if initial is None:
+        return None
+    x = np.asarray(initial, dtype=float)
+    if x.size == 0:
+        return None
+    if x.ndim != 2 or x.shape[1] != lower.size or x.shape[0] > pop_size:
+        raise InputError("initial", f"shape {x.shape}",
+                         f"(k, {lower.size}) with k <= pop_size = {pop_size}")
+    outside = ~np.isfinite(x) | (x < lower) | (x > upper)
+    if outside.any():
+        i, j = np.argwhere(outside)[0]
+        raise InputError(f"initial[{i}, {j}]", float(x[i, j]),
+                         f"[{lower[j]:g}, {upper[j]:g}] (the bounds)")
+    rng = np.random.default_rng([int(seed), 0x5EED])
+    sample = lower + rng.random((pop_size, lower.size)) * (upper - lower)
+    sample[: x.shape[0]] = x
+    return sample
+
+
 def _new_algorithm(spec: ObjectiveSpec, lower: np.ndarray, upper: np.ndarray,
-                   pop_size: int, n_gen: int, seed: int) -> Any:
+                   pop_size: int, n_gen: int, seed: int, initial: Any = None) -> Any:
     mods = _pymoo()
     bounds = mods["Problem"](n_var=lower.size, n_obj=spec.n_obj,
                              n_ieq_constr=len(CONSTRAINT_NAMES), xl=lower, xu=upper)
+    sample = _initial_sample(initial, lower, upper, pop_size, seed)
     # Fresh operator objects: pymoo's defaults are shared module-level instances.
     algorithm = mods["NSGA2"](
-        pop_size=pop_size, sampling=mods["FloatRandomSampling"](),
+        pop_size=pop_size,
+        sampling=mods["FloatRandomSampling"]() if sample is None else sample,
         crossover=mods["SBX"](eta=15, prob=0.9), mutation=mods["PM"](prob=0.9, eta=20),
         eliminate_duplicates=True, seed=seed,
     )
@@ -882,6 +907,7 @@ def run_nsga2(
     checkpoint: str | os.PathLike | None = None,
     progress: ProgressCallback | None = None,
     objectives: ObjectiveSpec | None = None,
+    initial: np.ndarray | None = None,
 ) -> ParetoResult:
     """Minimise the objective vector of ``problem`` with NSGA-II.
 
@@ -916,6 +942,12 @@ def run_nsga2(
         ``KeyboardInterrupt`` stops cleanly after that generation.
     objectives : ObjectiveSpec, optional
         Objectives and normalisers; default :func:`paper_objectives`.
+    initial : numpy.ndarray, optional
+        ``(k, D)`` designs (within the bounds, k <= ``pop_size``) that form
+        the first k individuals of the initial population; the others are
+        then drawn uniformly in the bounds from ``seed``.  Gives a problem
+        whose feasible set is a sliver of the box (design case 2) feasible
+        parents from the start.
 
     Returns
     -------
@@ -936,7 +968,7 @@ def run_nsga2(
     lower, upper = check_bounds(problem.lower, problem.upper, names)
     state = _State(
         seed=seed, pop_size=pop_size, n_gen=n_gen, names=names, lower=lower, upper=upper,
-        spec=spec, algorithm=_new_algorithm(spec, lower, upper, pop_size, n_gen, seed),
+        spec=spec, algorithm=_new_algorithm(spec, lower, upper, pop_size, n_gen, seed, initial),
         cache=EvaluationCache(enabled=True),
     )
     return _Run(problem, state, backend, checkpoint, progress).run()

@@ -43,7 +43,8 @@ proxy:
    cone has nothing to optimise; it is reported as such.
 5. With rules b and c the MPGA's initial populations start from the
    sample's treads inside the band (up to one per population,
-   :func:`seed_designs`; the rest random): case 2 builds a tread in
+   :func:`seed_designs`; the rest random), and so does NSGA-II's single
+   population (the same designs): case 2 builds a tread in
    0.2 % of its box only, and a random start of the paper's size then
    holds no feasible tread (measured: none in 42 evaluations of the quick
    study).  The sample costs no simulation (g1-g3 only).

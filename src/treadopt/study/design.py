@@ -181,7 +181,10 @@ def _read_rows(path: Path) -> list[list]:
 
 
 def _run_nsga2(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga_dir: Path,
-               backend: Backend, resume: bool, report: ProgressFn) -> CaseOutcome:
+               backend: Backend, resume: bool, report: ProgressFn,
+               initial: np.ndarray | None = None) -> CaseOutcome:
+    """NSGA-II of one case; ``initial``: designs placed into the initial
+    population (a fresh start only, at most ``pop_size`` of them)."""
     from treadopt.optimize.nsga2 import resume_nsga2, run_nsga2
 
     stage = f"optimise {case_dir(case)}"
@@ -204,9 +207,11 @@ def _run_nsga2(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga
     else:
         for stale in (checkpoint, log_csv, ga_dir / "result.json", ga_dir / "pareto.csv"):
             stale.unlink(missing_ok=True)
+        if initial is not None and len(initial) > config.nsga2.pop_size:
+            initial = initial[: config.nsga2.pop_size]
         res = run_nsga2(problem, pop_size=config.nsga2.pop_size, n_gen=config.nsga2.n_gen,
                         seed=config.seed + case - 1, backend=tracker, checkpoint=checkpoint,
-                        progress=progress)
+                        progress=progress, initial=initial)
     if res.stop_reason == "interrupted":
         raise KeyboardInterrupt(f"{stage} interrupted after generation {res.generations}")
     res.pareto_front_table().to_csv(ga_dir / "pareto.csv")

@@ -382,14 +382,16 @@ def run_study(
         ga_dir.mkdir(parents=True, exist_ok=True)
         problem = ProfileDesignProblem(design)
         cont = _check_resume(ga_dir, _ga_key(design, config, case), resume)
+        # feasible starting points where g3 is not the paper's band (band.py rule 5):
+        # one per MPGA population, as many for NSGA-II's single population
+        seeded = bands[case].rule in ("admissible", "stability-check")
+        initial = seed_designs(bands[case], config.mpga.n_populations, design) if seeded else None
         if config.method == "mpga":
-            # feasible starting points where g3 is not the paper's band (band.py rule 5)
-            initial = (seed_designs(bands[case], config.mpga.n_populations, design)
-                       if bands[case].rule in ("admissible", "stability-check") else None)
             outcomes[case] = _run_mpga(problem, config, case, ga_dir, backend, cont, report,
                                        initial)
         else:
-            outcomes[case] = _run_nsga2(problem, config, case, ga_dir, backend, cont, report)
+            outcomes[case] = _run_nsga2(problem, config, case, ga_dir, backend, cont, report,
+                                        initial)
         write_json(ga_dir / "result.json", outcomes[case].to_json())
         timings[f"{case_dir(case)}_s"] = time.perf_counter() - t0
 
