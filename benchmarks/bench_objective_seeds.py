@@ -1,7 +1,7 @@
 """Seed spread of the paper's objective and the seed count N of the GA (prints figures).
 
-For LM and two designs (by default the quick study's Des1 and its best
-case-2 tread, on the Z1, Z2 of the cones 0.032 and 0.096 it used), runs the paper's two
+For LM and two designs (by default the Des1 and Des2 of the full default
+study, on the Z1, Z2 of the cones 0.032 and 0.096 it used), runs the paper's two
 scenarios (600 m straight, R800 line, US class 5, 90 km/h; treadopt's
 ``paper-straight`` / ``paper-curve``, the straight read from the curve run as
 the GA does) on the irregularity seeds 1..M and
@@ -38,12 +38,12 @@ from treadopt.study.scenarios import curving_section
 from treadopt.vehicle import run_scenario, run_scenarios, wagon_contact
 
 NAMES = ("f", "f1", "f2", "f3", "f4", "f5")
-#: Designs of ``treadopt optimize --quick`` on the built-in defaults, mm, with the
-#: conicity of the cone whose Z1, Z2 they were built on (g3 band rule "admissible").
-#: Full precision: case 2's constructible set is so thin that y_C rounded to 1 um
-#: already breaks g2.
-DES1_MM, CONE1 = (105.74072908471021, 517.5749946355769, -25.24071210929118), 0.032
-DES2_MM, CONE2 = (488.18396395107646, -8.912424004005437, 0.798001144410271), 0.096
+#: Designs of the full default study (``treadopt optimize`` on the built-in
+#: defaults, M1, 2026-12-17), mm, with the conicity of the cone whose Z1, Z2
+#: they were built on (g3 band rule "admissible").  Full precision: case 2's
+#: constructible set is so thin that y_C rounded to 1 um already breaks g2.
+DES1_MM, CONE1 = (86.6496721741411, 564.0226021028539, -25.100131988651267), 0.032
+DES2_MM, CONE2 = (487.5983119948502, -8.912221348019932, 0.798001144410271), 0.096
 
 
 def wheel_of(spec):
