@@ -48,7 +48,7 @@ from treadopt.vehicle.track_input import sample_track, station_offsets
 #: Largest integration step [s] (docs/vehicle-model.md §5, convergence study:
 #: at 90 km/h the creep limit of automatic_step (0.96 ms) decides and the runs
 #: use 1/1200 s; halving it changes the seed-ensemble means and 90 % quantiles
-#: of f and f1-f5 by <= 0.5 % and the GB/T 5599 maxima of 150 m by 0.3 %).
+#: of f and f1-f5 by < 0.9 % and the GB/T 5599 maxima of 150 m by 0.3 %).
 MAX_STEP = 1.0e-3
 #: |h lambda| kept for the stiffest creep mode: a quarter of RK4's real-axis
 #: limit 2.78 (at half the limit the creep-mode truncation error was ~2 %).
