@@ -194,9 +194,9 @@ def test_far_above_critical_speed_hunts(lm_kink_run):
     # 183 km/h fitted median; docs/critical-speed.md): a sustained limit cycle
     # from flange to flange on ideal track (found: 9.6 mm, 5.6 Hz at either step)
     out = HuntingClassifier().classify_run(lm_kink_run(220 / 3.6))
-    assert out.hunting_class in ("bogie_hunting", "flange_to_flange") and not out.failed
+    assert out.hunting_class == "flange_to_flange" and not out.failed
     assert "sustained_amplitude" in out.criteria
-    assert 5e-3 < out.amplitude < 15e-3 and 2.0 < out.frequency < 8.0
+    assert 8e-3 < out.amplitude < 11e-3 and 4.5 < out.frequency < 7.0
 
 
 def test_cone_far_above_its_critical_speed_hunts():
