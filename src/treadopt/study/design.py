@@ -207,7 +207,7 @@ def _run_nsga2(problem: ProfileDesignProblem, config: StudyConfig, case: int, ga
     else:
         for stale in (checkpoint, log_csv, ga_dir / "result.json", ga_dir / "pareto.csv"):
             stale.unlink(missing_ok=True)
-        if initial is not None and len(initial) > config.nsga2.pop_size:
+        if initial is not None:
             initial = initial[: config.nsga2.pop_size]
         res = run_nsga2(problem, pop_size=config.nsga2.pop_size, n_gen=config.nsga2.n_gen,
                         seed=config.seed + case - 1, backend=tracker, checkpoint=checkpoint,
