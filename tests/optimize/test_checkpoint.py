@@ -81,6 +81,28 @@ def test_resume_after_interrupt_gives_same_result(reference, tmp_path):
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]  # atomic writes
 
 
+def test_resume_keeps_the_tolerance_reference(tmp_path):
+    # The stop count's reference (the best at the last gain > tolerance) is checkpointed
+    # state: the checkpoint holds the reference and count that the rule of docs/mpga.md
+    # section 3 gives when replayed on the uninterrupted run's history, and the resumed
+    # run stops where the uninterrupted one does.
+    tol = 1e-4
+    cfg = MPGAConfig(max_generations=60, tolerance=tol)
+    whole = minimize(benchmark_problem("hartmann3"), cfg, seed=SEED)
+    assert whole.stop_reason == "converged" and whole.generations < 60
+    k = whole.generations - 5
+    reference, count = np.inf, 0
+    for best in whole.history.overall_best[:k]:
+        reference, count = (best, 0) if best < reference - tol else (reference, count + 1)
+    ckpt = tmp_path / "tol.ckpt"
+    part = minimize(benchmark_problem("hartmann3"), cfg, seed=SEED, checkpoint=ckpt,
+                    progress=stop_at(k))
+    assert part.stop_reason == "interrupted"
+    state = read_checkpoint(ckpt)
+    assert (state.generation, state.reference_f, state.stagnation) == (k, reference, count)
+    same(whole, resume(ckpt, benchmark_problem("hartmann3")))
+
+
 def test_interrupt_mid_generation_keeps_last_complete(reference, tmp_path):
     ckpt = tmp_path / "mid.ckpt"
     problem = InterruptAfter(n=9)  # batch 1 = initial population, batch 9 = generation 8

@@ -90,7 +90,8 @@ def test_config_from_toml(tmp_path):
     "kwargs, name",
     [({"population_size": 1}, "population_size"), ({"ggap": 1.5}, "ggap"),
      ({"pm_range": (0.1, 0.01)}, "pm_range"), ({"reinsertion": "max"}, "reinsertion"),
-     ({"precision_bits": 60}, "precision_bits"), ({"stop_rule": "x"}, "stop_rule")],
+     ({"precision_bits": 60}, "precision_bits"), ({"stop_rule": "x"}, "stop_rule"),
+     ({"tolerance": -1e-3}, "tolerance"), ({"tolerance": float("nan")}, "tolerance")],
 )
 def test_config_rejects_bad_values(kwargs, name):
     with pytest.raises(InputError, match=name):
@@ -119,6 +120,49 @@ def test_stop_rule_on_flat_objective(rule, generations):
     assert res.generations == generations
     assert res.n_evaluations == 100 + 90 * generations
     assert res.best_generation == 1
+
+
+@dataclass
+class EverBetter:
+    """Each newly computed individual is ``step`` better than every earlier one.
+
+    The overall best then improves every generation by about 90 ``step``
+    (the new individuals of a generation): with a small step, the case of a
+    noisy objective whose "improvements" are sampling error.
+    """
+
+    step: float = 1e-9
+    names: tuple = ("a", "b", "c")
+    lower: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    upper: np.ndarray = field(default_factory=lambda: np.ones(3))
+    count: int = 0
+
+    def evaluate_batch(self, X):
+        n = len(X)
+        f = 1.0 - self.step * (self.count + np.arange(n))
+        self.count += n
+        return EvaluationBatch(f, np.full(n, OK, dtype=object))
+
+
+@pytest.mark.parametrize("step, tolerance, generations, reason",
+                         [(1e-9, 0.0, 40, "max_generations"),
+                          (1e-9, 1e-12, 40, "max_generations"),
+                          (1e-9, 1e-3, 21, "converged"),
+                          (1e-6, 2e-4, 40, "max_generations")])
+def test_tolerance_decides_which_gains_restart_the_stop_count(step, tolerance, generations,
+                                                              reason):
+    # Gains of ~90 step per generation.  Step 1e-9: with no tolerance, or one below the
+    # gain, every generation restarts the MG count and the run reaches its cap; with
+    # 1e-3 only generation 1 (from +inf) counts and the run stops after MG = 20 stagnant
+    # generations (docs/mpga.md section 3), 21 in all, as on a flat objective.
+    # Step 1e-6: each gain (~9e-5) is below 2e-4, but the gain accumulated since the
+    # last counted one exceeds it every few generations, so the count keeps restarting.
+    res = minimize(EverBetter(step), MPGAConfig(max_generations=40, tolerance=tolerance),
+                   seed=0)
+    assert (res.generations, res.stop_reason) == (generations, reason)
+    # the best itself is still the strict best: improved in the last generation
+    assert res.best_generation == generations
+    assert res.best_f == res.history.overall_best[-1] < res.history.overall_best[0]
 
 
 def test_generation_cap():

@@ -26,6 +26,7 @@ from treadopt.study import (
     paper_scenarios,
     run_study,
 )
+from treadopt.study.config import GA_STOP_TOLERANCE
 from treadopt.study.pipeline import _warnings
 from treadopt.study.scenarios import circular_section, curving_section, scenario_line
 from treadopt.track.presets import paper_r800
@@ -57,12 +58,14 @@ def test_stability_and_seed_defaults():
     # EN 14363: running stability at 1.1 x the admissible speed; the seed ensembles of
     # docs/critical-speed.md and docs/objective-seeds.md (N re-measured by the benchmarks)
     assert cfg.stability_margin == 1.1 and cfg.band_rule == "auto"
-    assert cfg.objective_seeds == 3 and cfg.lift_limit_mm is None
+    assert cfg.objective_seeds == 5 and cfg.lift_limit_mm is None
+    # the GA's stop rule counts gains above the ensemble's resolution (objective-seeds.md §3)
+    assert cfg.mpga.tolerance == 1e-3 and cfg.mpga.mg == 20 and cfg.mpga.n_populations == 5
     s = cfg.conicity_study
     assert s.method == "seeds" and s.seeds == 10 and s.kink and s.statistic == "median"
     assert s.speed_tolerance_kmh == 5.0 and s.grid_step_kmh == 10.0
     runner = paper_scenarios(cfg)
-    assert runner.seeds == (1, 2, 3) and dict(runner.options)["lift_limit"] == "flange_height"
+    assert runner.seeds == (1, 2, 3, 4, 5) and dict(runner.options)["lift_limit"] == "flange_height"
     one = paper_scenarios(replace(cfg, objective_seeds=1, irregularity_seed=5))
     assert one.seeds == (5,)
 
@@ -84,7 +87,8 @@ def test_toml_overrides_and_round_trip(tmp_path):
         "[mpga]\nmg = 5\n[conicity_study]\nn_treads = 7\n[nsga2]\nn_gen = 4\n")
     cfg = StudyConfig.from_toml(path)
     assert cfg.wheel == "S1002" and cfg.speed_kmh == 80.0 and cfg.cases == (1,)
-    assert cfg.mpga == replace(MPGAConfig(), mg=5)  # only mg overridden, rest Table 3
+    # only mg overridden; the rest the study default (Table 3 and the stop tolerance)
+    assert cfg.mpga == replace(MPGAConfig(tolerance=GA_STOP_TOLERANCE), mg=5)
     assert cfg.conicity_study == ConicitySettings(n_treads=7) and cfg.nsga2.n_gen == 4
     assert cfg.wagon == str(tmp_path / "wagon.toml")  # relative to the TOML file
     assert StudyConfig.from_dict(cfg.to_dict()) == cfg

@@ -17,7 +17,9 @@ The loop is the Chinese-textbook MPGA built on the Sheffield GA Toolbox
    then the elite record of each population's best-ever (+inf initially,
    never re-injected).
 4. Stop when the overall best has not improved for MG generations, or at
-   ``max_generations``.
+   ``max_generations``.  With ``tolerance`` > 0 an improvement counts only
+   when it exceeds ``tolerance`` (a noisy objective: gains below its
+   resolution do not restart the count; docs/mpga.md section 3).
 
 Two documented textbook behaviours are options (:class:`MPGAConfig`):
 ``reinsertion = "textbook"`` reproduces the textbook's call of ``reins`` with
@@ -106,6 +108,12 @@ class MPGAConfig:
         probabilities, drawn once per population (subsets of [0, 1]).
     max_generations : int
         Generation cap (the textbook loop has none).
+    tolerance : float
+        Least improvement of the overall best (objective units, >= 0) that
+        resets the stagnation count; smaller gains still update the best but
+        count as stagnant generations.  0 (default): any strict improvement,
+        the textbook's rule.  For an objective estimated from a sample (e.g.
+        a seed ensemble) set it below the estimate's standard error.
     reinsertion : str
         ``"corrected"`` (offspring replace the worst parents) or
         ``"textbook"`` (replace the best: the textbook's min/max slip).
@@ -133,6 +141,7 @@ class MPGAConfig:
     pc_range: tuple[float, float] = (0.7, 0.9)
     pm_range: tuple[float, float] = (0.001, 0.05)
     max_generations: int = 500
+    tolerance: float = 0.0
     reinsertion: str = "corrected"
     stop_rule: str = "mg"
     gray: bool = True
@@ -149,6 +158,8 @@ class MPGAConfig:
         _check_int("precision_bits", self.precision_bits, 1, 52)
         _check_int("mg", self.mg, 1)
         _check_int("max_generations", self.max_generations, 1)
+        if not (np.isfinite(self.tolerance) and self.tolerance >= 0.0):
+            raise InputError("tolerance", self.tolerance, "finite, >= 0 (objective units)")
         if not 0.0 < self.ggap <= 1.0:
             raise InputError("ggap", self.ggap, "(0, 1]")
         if ops.n_selected(self.population_size, self.ggap) > self.population_size:
@@ -415,6 +426,8 @@ class _State:
     elapsed: float = 0.0
     stop_reason: str = ""
     feasible_share: float = 0.0  # of the last evaluated batch (initial population or offspring)
+    # best at the last improvement larger than config.tolerance (the stagnation reference)
+    reference_f: float = np.inf
 
 
 ProgressCallback = Callable[[Progress], None]
@@ -644,10 +657,14 @@ class MPGA:
         s.cache_hits += hits
         s.feasible_share = feasible_share
         overall = float(s.elite_f.min())
+        # a checkpoint written before the tolerance existed: its best is the reference
+        reference = s.__dict__.get("reference_f", s.best_f)
         if overall < s.best_f:  # strict, as the textbook's YY(gen) > maxY
-            s.best_f, s.best_generation, s.stagnation = overall, s.generation, 0
+            s.best_f, s.best_generation = overall, s.generation
+        if overall < reference - self.config.tolerance:
+            s.reference_f, s.stagnation = overall, 0
         else:
-            s.stagnation += 1
+            s.reference_f, s.stagnation = reference, s.stagnation + 1
         s.records.append(GenerationRecord(
             generation=s.generation, pop_best=s.objv.min(axis=1), pop_mean=s.objv.mean(axis=1),
             overall_best=overall, evaluations=s.n_evaluations, cache_hits=s.cache_hits,

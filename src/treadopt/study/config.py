@@ -30,6 +30,10 @@ from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.wagons import get_wagon, wagon_names
 
 MIN_STRAIGHT_DURATION = 6.0
+#: Least gain of the GA's best f that restarts its MG stop count: a fifth of the
+#: standard error of a design's f at the default N = 5 and 1/28 of the LM - best
+#: design difference (docs/objective-seeds.md section 3).
+GA_STOP_TOLERANCE = 1e-3
 _METHODS = ("mpga", "nsga2")
 _KMH = 1.0 / 3.6
 
@@ -251,20 +255,22 @@ class StudyConfig:
         ``((lower...), (upper...))`` design bounds [mm]; None = paper Tables 4, 5.
     critical_speeds : bool, default True
         Compute the critical hunting speed of LM, Des1 and Des2 (paper §5.3).
-    objective_seeds : int, default 3
+    objective_seeds : int, default 5
         Irregularity seeds N of the GA objective: f is the mean over the
         seeds ``irregularity_seed`` ... ``irregularity_seed + N - 1``, the
-        same for every design (common random numbers).  A cost choice: the
-        GA's search resolution (paired standard error of a difference
-        0.0076 at N = 3 against an LM - design difference of ~0.018 on the
-        current wagon model; docs/objective-seeds.md).
+        same for every design (common random numbers).  Chosen by the
+        measured seed spread (docs/objective-seeds.md section 3): at N = 5
+        the paired standard error of LM - best design is 0.0065 and the
+        standard error of a design's f 0.0047, both at most a quarter of
+        the LM - best-design difference of 0.028.
     selection_seeds : int, default 15
         Seeds of the decision: LM and each case's best
         ``selection_candidates`` of the GA ranking are re-evaluated on the
         seeds ``irregularity_seed`` ... + ``selection_seeds`` - 1 (the GA's
         seeds first), re-ranked, and Des1 / Des2 are chosen and reported
         on them.  15 makes the standard error of f at most a quarter of the
-        LM - best-design difference (per-seed std 0.017, difference 0.018;
+        LM - design differences, including the smaller one of case 2
+        (paired standard error 0.0030 against 0.016;
         ``benchmarks/bench_objective_seeds.py`` re-measures it); 0: decide
         on the GA's f.
     selection_candidates : int, default 5
@@ -287,7 +293,10 @@ class StudyConfig:
         tread of the case can reach it; otherwise the stability-admissible
         band, docs/objective-seeds.md "g3 band").
     conicity_study : ConicitySettings
-    mpga : MPGAConfig, default paper Table 3
+    mpga : MPGAConfig, default paper Table 3, stop tolerance :data:`GA_STOP_TOLERANCE`
+        The MG stop rule counts only gains of the best f larger than the
+        tolerance: smaller ones are below the seed ensemble's resolution
+        (docs/objective-seeds.md section 3).
     nsga2 : NSGA2Settings
     """
 
@@ -307,7 +316,7 @@ class StudyConfig:
     case1_bounds_mm: tuple | None = None
     case2_bounds_mm: tuple | None = None
     critical_speeds: bool = True
-    objective_seeds: int = 3
+    objective_seeds: int = 5
     selection_seeds: int = 15
     selection_candidates: int = 5
     lift_limit_mm: float | None = None
@@ -315,7 +324,7 @@ class StudyConfig:
     max_candidates: int = 20
     band_rule: str = "auto"
     conicity_study: ConicitySettings = field(default_factory=ConicitySettings)
-    mpga: MPGAConfig = field(default_factory=MPGAConfig)
+    mpga: MPGAConfig = field(default_factory=lambda: MPGAConfig(tolerance=GA_STOP_TOLERANCE))
     nsga2: NSGA2Settings = field(default_factory=NSGA2Settings)
 
     def __post_init__(self) -> None:
