@@ -248,3 +248,27 @@ def test_warnings_and_infeasible_cases_are_reported(run_folder, tmp_path):
     notes = RunData.load(run_dir).notes
     assert any("no case-1 tread met g3" in n for n in notes)
     assert any(n.startswith("case1: no feasible design") for n in notes)
+
+
+@pytest.mark.parametrize("method, optimiser, stop", [
+    ("mpga", {"mg": 20, "tolerance": 0.001},
+     "Stop rule: MG = 20 generations without a gain of the best f above 0.001."),
+    ("mpga", {"mg": 20}, "without any gain of the best f, as in the paper."),
+    ("nsga2", {"pop_size": 40, "n_gen": 60}, None),
+])
+def test_ga_section_states_the_seeds_and_the_stop_rule(tmp_path, method, optimiser, stop):
+    # the report says how the GA's f was estimated and when the search stopped, read
+    # from summary.json (docs/objective-seeds.md sections 2-3); a summary written
+    # before the stop tolerance existed reads as the paper's rule
+    write_run(tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    summary.update(objective_seeds=[1, 2, 3, 4, 5], selection_seeds=list(range(1, 16)),
+                   method=method, config={method: optimiser})
+    (tmp_path / "summary.json").write_text(json.dumps(summary))
+    html = build_report(tmp_path).read_text()
+    assert "mean over N = 5 irregularity seeds (1-5)" in html
+    assert "re-evaluated on 15 selection seeds (1-15)" in html
+    if stop is None:
+        assert "Stop rule" not in html
+    else:
+        assert stop in html

@@ -286,6 +286,10 @@ class RunData:
     load_case: dict | None = None
     criteria: dict | None = None
     curve_radius: float = 800.0
+    objective_seeds: list | None = None
+    selection_seeds: list | None = None
+    method: str | None = None
+    optimiser: dict | None = None
 
     @property
     def names(self) -> list[str]:
@@ -347,7 +351,13 @@ class RunData:
             criteria=summary.get("criteria") if isinstance(summary.get("criteria"), dict)
             else None,
             curve_radius=float(summary.get("curve_radius_m") or 800.0),
+            objective_seeds=_int_list(summary.get("objective_seeds")),
+            selection_seeds=_int_list(summary.get("selection_seeds")),
+            method=summary.get("method") if isinstance(summary.get("method"), str) else None,
         )
+        config = summary.get("config")
+        if isinstance(config, dict) and isinstance(config.get(run.method), dict):
+            run.optimiser = config[run.method]
         run._load_parts()
         return run
 
@@ -936,10 +946,50 @@ def _profiles_section(run: RunData) -> Section:
     return sec
 
 
+def _int_list(value) -> list | None:
+    if not isinstance(value, list):
+        return None
+    try:
+        return [int(v) for v in value]
+    except (TypeError, ValueError):
+        return None
+
+
+def _seed_text(seeds: list) -> str:
+    if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[0] + len(seeds))):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def _objective_text(run: RunData) -> str | None:
+    """How the GA's f was estimated and when the search stopped (from summary.json)."""
+    parts = []
+    if run.objective_seeds:
+        n = len(run.objective_seeds)
+        parts.append(f"The GA's f is the mean over N = {n} irregularity seed"
+                     f"{'s' if n > 1 else ''} ({_seed_text(run.objective_seeds)}), the same "
+                     "for every design (common random numbers).")
+    if run.selection_seeds and run.selection_seeds != run.objective_seeds:
+        parts.append(f"Des1 and Des2 were chosen among each case's best GA designs "
+                     f"re-evaluated on {len(run.selection_seeds)} selection seeds "
+                     f"({_seed_text(run.selection_seeds)}); the profiles' f and f1-f5 "
+                     "in the summary are their means over those seeds.")
+    opt = run.optimiser or {}
+    if run.method == "mpga" and "mg" in opt:
+        tol = float(opt.get("tolerance", 0.0) or 0.0)
+        gain = (f"a gain of the best f above {tol:g}" if tol > 0
+                else "any gain of the best f, as in the paper")
+        parts.append(f"Stop rule: MG = {int(opt['mg'])} generations without {gain}.")
+    return " ".join(parts) or None
+
+
 def _ga_section(run: RunData) -> Section | None:
     if not run.ga:
         return None
     sec = Section("Optimisation process (paper §5.1, Fig. 6)")
+    text = _objective_text(run)
+    if text:
+        sec.paragraphs.append(text)
     label = {}
     for c in run.ga:
         made = [e.name for e in run.profiles if e.case == c]
