@@ -41,6 +41,20 @@ def test_bad_speed_is_an_input_error(lm_cn60, speed):
         simulate(None, None, None, line, ideal(50.0), speed, contact=lm_cn60)
 
 
+@pytest.mark.parametrize("step", [0.0, 5e-7, 3e-3, float("nan")])
+def test_step_outside_the_rk4_range_is_an_input_error(lm_cn60, step):
+    # steps above 2 ms leave RK4's stability region for the stiffest modes
+    # (integrator module); the same range for the fixed step and the automatic bound
+    from treadopt.vehicle.parameters import WagonParameters
+    from treadopt.vehicle.simulate import automatic_step
+
+    line = Line((Straight(50.0),))
+    with pytest.raises(InputError, match=r"step.*\[1e-6, 2e-3\] s"):
+        simulate(None, None, None, line, ideal(50.0), 20.0, contact=lm_cn60, step=step)
+    with pytest.raises(InputError, match=r"max_step.*\[1e-6, 2e-3\] s"):
+        automatic_step(WagonParameters(), lm_cn60[0], 20.0, max_step=step)
+
+
 def test_unknown_creep_law_and_scenario(lm_cn60):
     line = Line((Straight(50.0),))
     with pytest.raises(InputError, match="creep_law"):

@@ -55,6 +55,15 @@ MAX_STEP = 1.0e-3
 CREEP_STEP_FACTOR = 0.7
 #: Grid step of the sampled track [m].
 TRACK_DX = 0.05
+#: Admissible integration steps [s]: the RK4 stability limit of the stiffest
+#: modes (~2 ms, integrator module) bounds them above.
+STEP_RANGE = (1e-6, 2e-3)
+
+
+def _check_step(name: str, value: float) -> None:
+    lo, hi = STEP_RANGE
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise InputError(name, value, "[1e-6, 2e-3] s")
 
 
 def _as_list(obj, name: str) -> list:
@@ -107,6 +116,7 @@ def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: floa
     .. [2] W. Zhai, Vehicle-Track Coupled Dynamics, Springer 2020, ch. 10
        (explicit steps for the wheel-rail contact stiffness).
     """
+    _check_step("max_step", max_step)
     from treadopt.vehicle.layout import CT_F11, CT_F22
     from treadopt.vehicle.model import static_loads
 
@@ -116,8 +126,6 @@ def automatic_step(wagon: WagonParameters, contact: WheelsetContact, speed: floa
     f22 = contact.array[i0, :, CT_F22].max() * n23
     lam = max(2.0 * f11 * wagon.wheel_radius**2 / (wagon.wheelset_spin_inertia * speed),
               2.0 * f22 / (wagon.wheelset_mass * speed))
-    if not (math.isfinite(max_step) and 1e-6 <= max_step <= 2e-3):
-        raise InputError("max_step", max_step, "[1e-6, 2e-3] s")
     return min(max_step, CREEP_STEP_FACTOR / lam)
 
 
@@ -130,8 +138,7 @@ def _check_inputs(wagon, line, irregularity, output_rate, step, lead_in):
         raise InputError("irregularity", type(irregularity).__name__, "a TrackIrregularity")
     if not (math.isfinite(output_rate) and 1.0 <= output_rate <= 5000.0):
         raise InputError("output_rate", output_rate, "[1, 5000] Hz")
-    if not (math.isfinite(step) and 1e-6 <= step <= 2e-3):
-        raise InputError("step", step, "[1e-6, 2e-3] s")
+    _check_step("step", step)
     if not (math.isfinite(lead_in) and 0.0 <= lead_in <= 2000.0):
         raise InputError("lead_in", lead_in, "[0, 2000] m")
 
