@@ -383,7 +383,8 @@ def run_study(
         problem = ProfileDesignProblem(design)
         cont = _check_resume(ga_dir, _ga_key(design, config, case), resume)
         # feasible starting points where g3 is not the paper's band (band.py rule 5):
-        # one per MPGA population, as many for NSGA-II's single population
+        # one per MPGA population; NSGA-II gets the same designs, so that both
+        # methods start from the same information and can be compared
         seeded = bands[case].rule in ("admissible", "stability-check")
         initial = seed_designs(bands[case], config.mpga.n_populations, design) if seeded else None
         if config.method == "mpga":
