@@ -164,7 +164,17 @@ class SlowHartmann:
         return benchmark_problem("hartmann3").evaluate_batch(X)
 
 
-def test_ctrl_c_with_process_backend(reference, tmp_path):
+@pytest.fixture
+def sigint_raises():
+    # A process started in the background by a non-interactive shell inherits SIGINT
+    # ignored (POSIX), and Python then keeps it ignored: give the test the interactive
+    # disposition, Ctrl-C raising KeyboardInterrupt, whatever started pytest.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_with_process_backend(reference, tmp_path, sigint_raises):
     # a real SIGINT to this process while it waits for the workers (which ignore it)
     ckpt = tmp_path / "sig.ckpt"
     timer = threading.Timer(0.1, os.kill, (os.getpid(), signal.SIGINT))
