@@ -103,6 +103,23 @@ def test_resume_keeps_the_tolerance_reference(tmp_path):
     same(whole, resume(ckpt, benchmark_problem("hartmann3")))
 
 
+def test_resume_of_a_checkpoint_without_the_tolerance_reference(tmp_path):
+    # A checkpoint written before the stop tolerance existed has no reference_f; its
+    # rule counted any strict gain, so the reference is its best, and the run resumes
+    # as the uninterrupted one (a reference of +inf would restart the MG count).
+    cfg = MPGAConfig(max_generations=200, mg=3)
+    whole = minimize(benchmark_problem("hartmann3"), cfg, seed=SEED)
+    assert whole.stop_reason == "converged"
+    ckpt = tmp_path / "old.ckpt"
+    minimize(benchmark_problem("hartmann3"), cfg, seed=SEED, checkpoint=ckpt,
+             progress=stop_at(whole.generations - 2))
+    state = read_checkpoint(ckpt)
+    assert state.stagnation > 0
+    del state.reference_f
+    write_checkpoint(ckpt, state)
+    same(whole, resume(ckpt, benchmark_problem("hartmann3")))
+
+
 def test_interrupt_mid_generation_keeps_last_complete(reference, tmp_path):
     ckpt = tmp_path / "mid.ckpt"
     problem = InterruptAfter(n=9)  # batch 1 = initial population, batch 9 = generation 8

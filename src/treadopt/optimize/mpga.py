@@ -544,6 +544,8 @@ class MPGA:
                   log_csv=log_csv, progress=progress)
         if state.stop_reason == "interrupted":
             state.stop_reason = ""
+        if "reference_f" not in vars(state):  # written before the tolerance: any gain counted
+            state.reference_f = state.best_f
         run._state = state
         return run
 
@@ -657,14 +659,12 @@ class MPGA:
         s.cache_hits += hits
         s.feasible_share = feasible_share
         overall = float(s.elite_f.min())
-        # a checkpoint written before the tolerance existed: its best is the reference
-        reference = s.__dict__.get("reference_f", s.best_f)
         if overall < s.best_f:  # strict, as the textbook's YY(gen) > maxY
             s.best_f, s.best_generation = overall, s.generation
-        if overall < reference - self.config.tolerance:
+        if overall < s.reference_f - self.config.tolerance:
             s.reference_f, s.stagnation = overall, 0
         else:
-            s.reference_f, s.stagnation = reference, s.stagnation + 1
+            s.stagnation += 1
         s.records.append(GenerationRecord(
             generation=s.generation, pop_best=s.objv.min(axis=1), pop_mean=s.objv.mean(axis=1),
             overall_best=overall, evaluations=s.n_evaluations, cache_hits=s.cache_hits,
