@@ -120,6 +120,64 @@ def test_case_without_a_tread_takes_the_points_of_another_cone(cones, monkeypatc
     assert band.reachable is not None and reachable_conicities(cfg).size > 0
 
 
+def _widest_flangeway():
+    # gauge 1441 mm, back-to-back 1350 mm, rails at 1:20: the set-up of the robustness
+    # panel's tolerance set at which flat-centred treads lose their conicity
+    from treadopt.study.robustness import tolerance_setups
+
+    return tuple((s.rail, s.geometry) for s in tolerance_setups(
+        gauges_mm=(1441.0,), back_to_backs_mm=(1350.0,), cants=(20.0,), rails=("CN60",)))
+
+
+def test_tolerance_set_takes_the_points_of_a_cone_that_holds_the_band(cones):
+    # band.py rule 6.  The edge optimum's 0.032 cone gives case-1 treads in the admissible
+    # band at the nominal set-up, but none of them stays in it at the widest flangeway
+    # (found: their conicity falls below 0.032 there); the rule moves on, by critical
+    # speed, to the first cone whose points give a tread that does (found: 0.075)
+    from dataclasses import replace
+
+    from treadopt.optimize.problem import design_conicity
+    from treadopt.study.robustness import tolerance_seeds
+
+    setups = _widest_flangeway()
+    study = study_with(cones, [150, 145, 140, 120, 105, 95, 90])
+    plain_cfg, plain = case_band(design_for(study, 1), study, 99 * KMH, 0.01)
+    assert plain.cone_conicity == pytest.approx(study.best_conicity) and plain.seeds
+    assert plain.tolerance_seeds == ()
+    held = tolerance_seeds(np.asarray(plain.seeds), 1, replace(plain_cfg,
+                                                                tolerance_setups=setups))
+    assert held.size == 0  # the best cone's treads all leave the band there
+    cfg, band = case_band(replace(design_for(study, 1), tolerance_setups=setups), study,
+                          99 * KMH, 0.01)
+    assert band.rule == "admissible" and band.limits == pytest.approx(plain.limits)
+    assert band.cone_conicity > study.best_conicity + 1e-3
+    assert "every set-up of the tolerance set" in band.note
+    assert 1 <= len(band.tolerance_seeds) <= band_module.TOLERANCE_SEEDS
+    lo, hi = band.limits
+    for x in band.tolerance_seeds:
+        wheel = design_profile(np.array(x), cfg)
+        assert lo < design_conicity(wheel, cfg) < hi
+        for rail, geometry in setups:
+            assert lo < design_conicity(wheel, cfg, rail, geometry) < hi
+    assert band.to_json()["sample_treads_in_band_at_every_setup"] == len(band.tolerance_seeds)
+
+
+def test_no_cone_holding_the_band_keeps_the_rule_2_choice(cones, monkeypatch):
+    # a band of the three lowest cones (0.032-0.075) that no checked tread holds at the
+    # widest flangeway (found: no checked in-band tread of the 0.032 and 0.053 cones stays
+    # in it there; the 0.075 cone's treads lie above 0.075 at nominal): the best cone's
+    # points stay, and the note says so
+    from dataclasses import replace
+
+    monkeypatch.setattr(band_module, "TOLERANCE_CHECKS", 8)
+    study = study_with(cones, [150, 145, 140, 85, 80, 75, 70])
+    cfg, band = case_band(replace(design_for(study, 1), tolerance_setups=_widest_flangeway()),
+                          study, 99 * KMH, 0.01)
+    assert band.rule == "admissible"
+    assert band.cone_conicity == pytest.approx(study.best_conicity)
+    assert band.tolerance_seeds == () and "no studied cone's points" in band.note
+
+
 def _check_result(unstable_at_kmh):
     """A stability-check result: unstable seeds at that speed (or none)."""
     speeds = [99.0] if unstable_at_kmh is None else [unstable_at_kmh]

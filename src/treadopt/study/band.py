@@ -41,6 +41,20 @@ proxy:
    then end without a feasible design).
 4. A case that cannot construct any tread with the points of any studied
    cone has nothing to optimise; it is reported as such.
+6. With a tolerance set (the robust study, ``design.tolerance_setups``) a
+   cone's points are taken only if the case builds, with them, a sample
+   tread whose conicity is inside the band at **every** set-up of the set
+   (checked on up to :data:`TOLERANCE_CHECKS` of the sample's in-band
+   treads per cone, no simulation): rule 2's "constructible" becomes
+   "feasible where the wheel runs".  The cones are tried in rule 2's order
+   (the best, then the admissible ones by critical speed); a case none of
+   whose cones passes keeps the rule-2 choice, and the GA then reports that
+   no design is feasible.  Why: the flat centre of a tread built on a
+   very-low-conicity cone's points loses its conicity at the widest
+   flangeway of the set (gauge 1441 mm, back-to-back 1350 mm, 1:20: at most
+   0.009 for every case-1 tread of a 64-point Sobol sample on the 0.032
+   cone's points), while the 0.064 cone's points give case-1 treads that
+   stay within 0.053-0.094 over all 36 set-ups (docs/robustness.md).
 5. With rules b and c the MPGA's initial populations start from the
    sample's treads inside the band (up to one per population,
    :func:`seed_designs`; the rest random), and so does NSGA-II's single
@@ -78,6 +92,11 @@ RULES = ("paper", "admissible", "stability-check", "no-tread")
 SAMPLE_POINTS = 512
 #: limits of "no conicity band" (g3 not applied).
 NO_BAND = (0.0, 0.999)
+#: In-band sample treads checked over the tolerance set per cone (rule 6); a check
+#: is one contact table per set-up.
+TOLERANCE_CHECKS = 48
+#: Tolerance-feasible treads kept per case (the MPGA seeds at most one per population).
+TOLERANCE_SEEDS = 8
 
 
 @dataclass(frozen=True)
@@ -99,6 +118,8 @@ class CaseBand:
     seeds : tuple of design vectors (m), the sample's treads inside the band
         (g1-g3 hold), in sample order: the GA's initial populations start
         from some of them (:func:`seed_designs`).
+    tolerance_seeds : tuple of design vectors (m), sample treads inside the
+        band at every set-up of the tolerance set (rule 6; empty without one).
     """
 
     case: int
@@ -112,6 +133,7 @@ class CaseBand:
     required_speed: float
     note: str
     seeds: tuple[tuple[float, ...], ...] = ()
+    tolerance_seeds: tuple[tuple[float, ...], ...] = ()
 
     def to_json(self) -> dict:
         return {"case": f"case{self.case}", "rule": self.rule, "limits": list(self.limits),
@@ -120,7 +142,8 @@ class CaseBand:
                 "reachable": None if self.reachable is None else list(self.reachable),
                 "admissible": None if self.admissible is None else list(self.admissible),
                 "required_speed_kmh": self.required_speed * 3.6, "note": self.note,
-                "sample_treads_in_band": len(self.seeds)}
+                "sample_treads_in_band": len(self.seeds),
+                "sample_treads_in_band_at_every_setup": len(self.tolerance_seeds)}
 
 
 def seed_designs(band: CaseBand, k: int, design: ProfileDesignConfig | None = None,
@@ -233,11 +256,17 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
 
     if band_rule == "paper":
         return band("paper", design, None, None, "the paper's band (band_rule = paper)")
+    tolerant = bool(design.tolerance_setups)
     interior = study is None or study.has_interior_maximum
     sample_x, reach = reachable_designs(design, sample_points)
     if interior and reach.size and np.any((reach > paper[0]) & (reach < paper[1])):
-        return band("paper", design, reach, None,
-                    "interior optimum and the case reaches best +- band: the paper's rule")
+        result = band("paper", design, reach, None,
+                      "interior optimum and the case reaches best +- band: the paper's rule")
+        if not tolerant:
+            return result
+        robust = _at_every_setup(result)
+        if robust is not None:
+            return robust
     if study is None:
         if reach.size:
             return band("stability-check", design, reach, None,
@@ -251,49 +280,87 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
                 if k != study.best_index]
     order = [study.best_index] + [k for k in by_speed if ok[k]] + [k for k in by_speed
                                                                    if not ok[k]]
-    cfg, k_used = design, study.best_index
+    interior_note = ("the study's optimum is at the edge of the studied range" if not interior
+                     else "no tread of the case reaches best +- band")
+
+    def decide(cfg, k_used, reach, which):
+        switched = "" if k_used == study.best_index else (
+            f"Z1, Z2 from the {'admissible ' if ok[k_used] else ''}cone "
+            f"{study.conicities[k_used]:.3f} (the first cone, by critical speed, whose points "
+            f"give {which}); ")
+        why = interior_note
+        if ok[k_used]:
+            lo_k, hi_k = _run_around(ok, k_used)
+            adm = (float(study.conicities[lo_k]), float(study.conicities[hi_k]))
+            if hi_k == lo_k:  # a single admissible cone: the paper's half-width around it
+                adm = (adm[0] - conicity_band, adm[1] + conicity_band)
+            lim = (max(adm[0], float(reach.min())), min(adm[1], float(reach.max())))
+            if lim[0] <= lim[1]:
+                # g3 is the admissible span itself: cut to the sampled reach, its edge would
+                # fall on a sample tread and exclude it (g3 is strict, paper Eq. 25)
+                return band("admissible", cfg, reach, adm,
+                            f"{why}: {switched}g3 = conicities of the cones stable to "
+                            f"{required_speed * 3.6:.0f} km/h ({adm[0]:.3f}-{adm[1]:.3f}); the "
+                            f"case's sampled treads reach {reach.min():.3f}-{reach.max():.3f} "
+                            f"(reachable), {lim[0]:.3f}-{lim[1]:.3f} of them inside that band",
+                            adm)
+            note = (f"{why}: {switched}the case reaches {reach.min():.3f}-{reach.max():.3f}, "
+                    f"outside the admissible {adm[0]:.3f}-{adm[1]:.3f}")
+        elif not ok.any():
+            adm = None
+            note = (f"{why}: {switched}no studied cone is stable to "
+                    f"{required_speed * 3.6:.0f} km/h")
+        else:
+            adm = None
+            note = (f"{why}: {switched}no admissible cone (stable to "
+                    f"{required_speed * 3.6:.0f} km/h) gives constructible treads")
+        return band("stability-check", cfg, reach, adm,
+                    note + "; no conicity band, Des chosen by the direct stability check",
+                    NO_BAND)
+
+    first = None
+    which = "treads inside the band at every set-up of the tolerance set"
     for k in order:
+        cfg = design
         if k != study.best_index:
             cone = library.conical_tread(float(study.slopes[k]))
             z1, z2 = contact_points_3mm(cone, study.rail, design.geometry, study.amplitude)
             cfg = replace(design, z1=z1, z2=z2, best_conicity=float(study.conicities[k]))
             sample_x, reach = reachable_designs(cfg, sample_points)
-        if reach.size:
-            k_used = k
-            break
-    else:
-        return band("no-tread", design, reach, None,
-                    "no constructible tread with the Z1, Z2 of any studied cone (g1/g2 "
-                    "everywhere in the sample): nothing to optimise")
-    switched = "" if k_used == study.best_index else (
-        f"Z1, Z2 from the {'admissible ' if ok[k_used] else ''}cone "
-        f"{study.conicities[k_used]:.3f} (the first cone, by critical speed, whose points give "
-        "constructible treads); ")
-    why = ("the study's optimum is at the edge of the studied range" if not interior
-           else "no tread of the case reaches best +- band")
-    if ok[k_used]:
-        lo_k, hi_k = _run_around(ok, k_used)
-        adm = (float(study.conicities[lo_k]), float(study.conicities[hi_k]))
-        if hi_k == lo_k:  # a single admissible cone: the paper's half-width around it
-            adm = (adm[0] - conicity_band, adm[1] + conicity_band)
-        lim = (max(adm[0], float(reach.min())), min(adm[1], float(reach.max())))
-        if lim[0] <= lim[1]:
-            # g3 is the admissible span itself: cut to the sampled reach, its edge would
-            # fall on a sample tread and exclude it (g3 is strict, paper Eq. 25)
-            return band("admissible", cfg, reach, adm,
-                        f"{why}: {switched}g3 = conicities of the cones stable to "
-                        f"{required_speed * 3.6:.0f} km/h ({adm[0]:.3f}-{adm[1]:.3f}); the "
-                        f"case's sampled treads reach {reach.min():.3f}-{reach.max():.3f} "
-                        f"(reachable), {lim[0]:.3f}-{lim[1]:.3f} of them inside that band",
-                        adm)
-        note = (f"{why}: {switched}the case reaches {reach.min():.3f}-{reach.max():.3f}, "
-                f"outside the admissible {adm[0]:.3f}-{adm[1]:.3f}")
-    elif not ok.any():
-        adm = None
-        note = f"{why}: {switched}no studied cone is stable to {required_speed * 3.6:.0f} km/h"
-    else:
-        adm = None
-        note = (f"{why}: {switched}no admissible cone (stable to {required_speed * 3.6:.0f} "
-                "km/h) gives constructible treads")
-    return band("stability-check", cfg, reach, adm,
-                note + "; no conicity band, Des chosen by the direct stability check", NO_BAND)
+        if not reach.size:
+            continue
+        plain = decide(cfg, k, reach, "constructible treads")
+        if not tolerant or (plain[1].rule == "stability-check" and first is None):
+            return plain  # without a band there is nothing to hold at the set-ups
+        if plain[1].rule != "stability-check":
+            robust = _at_every_setup(decide(cfg, k, reach, which))
+            if robust is not None:
+                return robust
+        if first is None:
+            first = plain
+    if first is not None:  # rule 6 found no cone: the rule-2 choice, said so
+        out, cb = first
+        return out, replace(cb, note=cb.note + (
+            f"; no studied cone's points give a sample tread inside the band at every set-up "
+            f"of the tolerance set (up to {TOLERANCE_CHECKS} in-band treads checked per cone)"))
+    return band("no-tread", design, reach, None,
+                "no constructible tread with the Z1, Z2 of any studied cone (g1/g2 "
+                "everywhere in the sample): nothing to optimise")
+
+
+def _at_every_setup(result):
+    """``result`` (config, CaseBand) with its tolerance seeds, or None if no in-band
+    sample tread holds the band at every set-up of the config's tolerance set."""
+    from treadopt.study.robustness import tolerance_seeds
+
+    cfg, cb = result
+    if not cb.seeds:
+        return None
+    found = tolerance_seeds(np.asarray(cb.seeds), TOLERANCE_SEEDS, cfg,
+                            max_checks=TOLERANCE_CHECKS)
+    if found.size == 0:
+        return None
+    return cfg, replace(cb, tolerance_seeds=tuple(tuple(map(float, x)) for x in found),
+                        note=cb.note + f"; {len(found)} in-band sample treads (at most "
+                        f"{TOLERANCE_SEEDS} sought, {TOLERANCE_CHECKS} checked) stay inside it "
+                        "at every set-up of the tolerance set")

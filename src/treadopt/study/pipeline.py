@@ -489,10 +489,10 @@ def run_study(
     designs, bands = {}, {}
     for case in config.cases:
         report(StudyProgress(f"optimise {case_dir(case)}", "g3 band"))
-        designs[case], bands[case] = case_band(_design_config(config, case, study, runner),
-                                               study, required, config.conicity_band,
-                                               config.band_rule)
-        designs[case] = robust_design(designs[case], config, lm_share)
+        # the robust study's additions first: its tolerance set decides the cone (band.py rule 6)
+        designs[case], bands[case] = case_band(
+            robust_design(_design_config(config, case, study, runner), config, lm_share),
+            study, required, config.conicity_band, config.band_rule)
     reference = next(iter(designs.values()))
     outcomes: dict[int, CaseOutcome] = {}
     for case, design in designs.items():
@@ -511,7 +511,9 @@ def run_study(
         initial = seed_designs(bands[case], config.mpga.n_populations, design) if seeded else None
         if design.tolerance_setups:  # the robust study: in the band at every set-up
             report(StudyProgress(f"optimise {case_dir(case)}", "tolerance-feasible seeds"))
-            initial = tolerance_seeds(bands[case].seeds, config.mpga.n_populations, design)
+            initial = (np.asarray(bands[case].tolerance_seeds[:config.mpga.n_populations])
+                       if bands[case].tolerance_seeds else
+                       tolerance_seeds(bands[case].seeds, config.mpga.n_populations, design))
             initial = initial if initial.size else None
         if config.method == "mpga":
             outcomes[case] = _run_mpga(problem, config, case, ga_dir, backend, cont, report,
