@@ -261,6 +261,17 @@ def test_the_case_line_shows_the_presented_design_and_the_stability_figures(monk
     assert "stable up to 99 km/h (1.1 x 90 km/h" in out
 
 
+def test_robust_stability_rule_is_named_with_its_three_parts(monkeypatch):
+    # the robust preset's requirement is not 1.1 x 90 km/h alone (docs/robustness.md,
+    # stability rule): the line under the table says which three figures it is the largest of
+    robust = {**PRESENTED, "config": {"stability_margin": 1.1, "stability_rule": "lm"}}
+    _fake_with_warning(monkeypatch, robust)
+    res = runner.invoke(app, ["optimize", "--quick", "--workers", "1"])
+    out = " ".join(res.stdout.split())
+    assert ("stable up to 99 km/h (the largest of 1.1 x 90 km/h, 1.1 x 120 km/h and LM's "
+            "conservative critical speed minus the search tolerance;") in out
+
+
 def test_results_on_stdout_progress_and_warnings_once_on_stderr(monkeypatch):
     # items 8 and 10: `treadopt optimize > out.txt` keeps the results; a warning of the
     # summary is printed once (not by the log handler and again with the results)

@@ -310,8 +310,12 @@ def _print_summary(summary: dict, out: Path) -> None:
         _result(f"f3-f5: {crit['f3']['statistic']} (GB/T 5599-2019); f1: "
                 f"{crit['f1']['statistic']} (UIC 518); f2: {crit['f2']['statistic']}")
     if required is not None:
-        margin = (summary.get("config") or {}).get("stability_margin")
+        cfg = summary.get("config") or {}
+        margin = cfg.get("stability_margin")
         how = f"{margin:g} x {summary['speed_kmh']:g} km/h; " if margin else ""
+        if cfg.get("stability_rule") == "lm":  # the robust study's rule (docs/robustness.md)
+            how = (f"the largest of {how.rstrip('; ')}, 1.1 x 120 km/h and LM's conservative "
+                   "critical speed minus the search tolerance; ")
         _result(f"stability: a Des must be stable up to {required:.4g} km/h ({how}EN 14363 "
                 "tests at 1.1 x the admissible speed) on the conservative critical speed, the "
                 "lowest speed at which any seed is unstable (median: half of them are; "
