@@ -251,7 +251,7 @@ def _toml_value(cell: str):
 
 @pytest.mark.parametrize(("section", "attr"), [
     ("Top-level keys", None), ("`[conicity_study]`", "conicity_study"), ("`[mpga]`", "mpga"),
-    ("`[nsga2]`", "nsga2"),
+    ("`[nsga2]`", "nsga2"), ("`[panel_wear_life]`", "panel_wear_life"),
 ])
 def test_the_docs_list_every_study_key_with_its_default(section, attr):
     from dataclasses import fields, is_dataclass

@@ -94,13 +94,17 @@ def _fig(name, curve=(0.1, 0.1, 0.11, 0.12), share=0.3, v=160.0, loaded_f=0.7,
 def test_rules_fail_where_the_figures_say_so():
     ref = _fig("LM")
     ok = {r.key: r.verdict for r in robustness_rules(_fig("Des1"), ref, (0.05, 0.15))}
+    # no wear evolution in these figures: its two rules are n/a
+    assert ok.pop("wear_life") == ok.pop("worn_conicity") == "n/a"
     assert set(ok.values()) == {"pass"}
     bad = _fig("Des1", curve=(0.12, 0.12, 0.10, 0.09), share=0.40, v=150.0, loaded_f=0.8,
                verdicts={"f1": "pass", "f3": "fail"}, band=20 * MM, conicity=(0.002, 0.1))
     got = {r.key: r.verdict for r in robustness_rules(bad, ref, (0.05, 0.15))}
     assert got == {"conicity_tolerance": "fail", "contact_band": "fail",
                    "conicity_shape": "fail", "wear_concentration": "fail",
-                   "stability": "fail", "loaded_gbt5599": "fail", "loaded_objective": "fail"}
+                   "stability": "fail", "loaded_gbt5599": "fail", "loaded_objective": "fail",
+                   # no wear evolution in these figures: n/a (tests/study/test_panel_wear_life.py)
+                   "wear_life": "n/a", "worn_conicity": "n/a"}
     # at the edges: 5 km/h below LM is the search resolution, 5 points the wear margin
     edge = _fig("Des1", share=0.35 - 1e-9, v=155.0)
     got = {r.key: r.verdict for r in robustness_rules(edge, ref, (0.05, 0.15))}

@@ -62,8 +62,50 @@ def robustness_section(panel: dict | None) -> Section | None:
         rows.append(row)
     sec.tables.append(Table([header] + rows, "Robustness rules (docs/robustness.md gives the "
                                              "reasoning and source of each)."))
+    life = _wear_life_table(panel, names)
+    if life is not None:
+        sec.paragraphs.append(life[0])
+        sec.tables.append(life[1])
     sec.figures.append(_figure(plot_tolerance_conicity(panel)))
     return sec
+
+
+def _wear_life_table(panel: dict, names: list[str]) -> tuple[str, Table] | None:
+    """The wear-life figures side by side, or None when the panel has no wear evolution."""
+    settings = panel.get("wear_life")
+    entries = [panel["profiles"][n].get("wear_life") for n in names]
+    if settings is None or not any(entries):
+        note = next((panel["profiles"][n].get("wear_life_note") for n in names
+                     if panel["profiles"][n].get("wear_life_note")), None)
+        return None if note is None else (f"Wear life: {note}.", Table(
+            [["profile", "wear life"]] + [[n, "n/a"] for n in names], "Wear life: n/a."))
+    wall = panel.get("wear_life_s")
+    text = (f"Wear life: one wear evolution per profile on the built-in freight duty "
+            f"({settings['law']} law, {settings['seeds']} irregularity seed(s), "
+            f"{settings['max_depth_step_mm']:g} mm per step) to "
+            f"{settings['mileage_km']:.0f} km without stopping at the first re-profiling "
+            f"limit; the worn conicity is the median of the states in the last "
+            f"{settings['window_km']:.0f} km"
+            + ("" if wall is None else f"; {wall:.0f} s for the {len(names)} profiles")
+            + " (docs/robustness.md, \"Wear life\").")
+
+    def num(v, spec):
+        return "n/a" if v is None else format(v, spec)
+
+    rows = [["figure"] + names]
+    fields = (("first re-profiling limit", lambda e: e["life_text"]),
+              ("worn conicity at 3 mm", lambda e: e["conicity_text"]),
+              ("mileage reached", lambda e: f"{e['reached_km']:.0f} km in {e['steps']} steps"),
+              ("Sd / Sh / qR at the end [mm]",
+               lambda e: f"{num(e['end_sd_mm'], '.2f')} / {num(e['end_sh_mm'], '.2f')} / "
+                         f"{num(e['end_qr_mm'], '.2f')}"),
+              ("stopped early", lambda e: e["stopped"] or "no"))
+    for label, fn in fields:
+        rows.append([label] + [("n/a: " + (panel["profiles"][n].get("wear_life_note") or ""))
+                               if e is None else fn(e) for n, e in zip(names, entries,
+                                                                       strict=True)])
+    return text, Table(rows, "Wear life of each profile (the verdicts are the wear_life and "
+                             "worn_conicity rules above).")
 
 
 def _figure(fig) -> Figure:

@@ -26,6 +26,7 @@ from treadopt.optimize.problem import (
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
 from treadopt.profiles.io import read_profile
+from treadopt.study.wear_life import PanelWearSettings
 from treadopt.vehicle.parameters import WagonParameters
 from treadopt.vehicle.wagons import get_wagon, wagon_names
 
@@ -333,6 +334,13 @@ class StudyConfig:
         running seeds once it is worse beyond the paired resolution; the
         false-elimination rate is at most ``race_alpha``.  None: every seed
         of every candidate (the paper's study; docs/robustness.md "Racing").
+    panel_wear_life : PanelWearSettings or None, default PanelWearSettings()
+        The robustness panel's wear evolution of LM and the designs
+        (:mod:`treadopt.study.wear_life`: USFD law, the built-in freight duty
+        on 1 seed, 0.5 mm steps, to 100 000 km), which gives the ``wear_life``
+        and ``worn_conicity`` rules; TOML ``[panel_wear_life]`` changes its
+        settings, ``panel_wear_life = false`` turns it off (the rules are then
+        n/a).  Off in :meth:`quick` (it would not fit the quick study's 3 min).
     """
 
     wheel: str = "LM"
@@ -368,6 +376,7 @@ class StudyConfig:
     stability_rule: str = "margin"
     unseen_seeds: int = 0
     race_alpha: float | None = None
+    panel_wear_life: PanelWearSettings | None = field(default_factory=PanelWearSettings)
 
     def __post_init__(self) -> None:
         for name in ("wheel", "rail", "creep_law"):
@@ -437,6 +446,16 @@ class StudyConfig:
                 raise InputError(name, b, "((3 lower), (3 upper)) in mm with upper > lower")
             _check_box(name, case, arr)
             object.__setattr__(self, name, tuple(tuple(float(v) for v in row) for row in arr))
+        wl = self.panel_wear_life
+        if wl is False:
+            wl = None
+        elif wl is True:
+            wl = PanelWearSettings()
+        elif isinstance(wl, dict):
+            wl = PanelWearSettings.from_dict(wl)
+        if wl is not None and not isinstance(wl, PanelWearSettings):
+            raise InputError("panel_wear_life", wl, "a table of settings, or false")
+        object.__setattr__(self, "panel_wear_life", wl)
         for name, cls in (("conicity_study", ConicitySettings), ("mpga", MPGAConfig),
                           ("nsga2", NSGA2Settings)):
             value = getattr(self, name)
@@ -459,7 +478,8 @@ class StudyConfig:
         bisected to 10 km/h, 150 m + 230 m hunting track; the objective over 2 seeds, the
         best 3 designs per case re-evaluated on 6 for the choice; a g3 band of
         +-0.03 so that the tiny populations meet feasible treads; the
-        stability check goes at most 5 candidates down the ranking.
+        stability check goes at most 5 candidates down the ranking; no wear
+        evolution in the panel (``panel_wear_life`` None: its rules are n/a).
         """
         base = cls(
             length_scale=0.25,
@@ -474,6 +494,7 @@ class StudyConfig:
                 grid_step_kmh=20.0),
             mpga=MPGAConfig(n_populations=2, population_size=6, mg=2, max_generations=3),
             nsga2=NSGA2Settings(pop_size=8, n_gen=3),
+            panel_wear_life=None,
         )
         return replace(base, **changes)
 
@@ -499,7 +520,7 @@ class StudyConfig:
     def to_dict(self) -> dict[str, Any]:
         """Plain (TOML/JSON-serialisable) form; the inverse of :meth:`from_dict`."""
         d = {f.name: getattr(self, f.name) for f in fields(self)
-             if f.name not in ("conicity_study", "mpga", "nsga2")}
+             if f.name not in ("conicity_study", "mpga", "nsga2", "panel_wear_life")}
         d["cases"] = list(self.cases)
         for name in ("case1_bounds_mm", "case2_bounds_mm"):
             if d[name] is not None:
@@ -509,6 +530,8 @@ class StudyConfig:
         d["conicity_study"] = asdict(self.conicity_study)
         d["mpga"] = self.mpga.to_dict()
         d["nsga2"] = asdict(self.nsga2)
+        d["panel_wear_life"] = (None if self.panel_wear_life is None
+                                else self.panel_wear_life.to_dict())
         return d
 
     @classmethod
@@ -533,6 +556,9 @@ class StudyConfig:
                     raise ConfigError(f"[{name}] must be a table")
                 changes[name] = _from_table(type(getattr(base, name)),
                                             {**asdict(getattr(base, name)), **table}, f"[{name}]")
+        wl = changes.get("panel_wear_life")
+        if isinstance(wl, dict) and base.panel_wear_life is not None:
+            changes["panel_wear_life"] = {**base.panel_wear_life.to_dict(), **wl}
         if "mpga" in changes:
             if not isinstance(changes["mpga"], dict):
                 raise ConfigError("[mpga] must be a table")

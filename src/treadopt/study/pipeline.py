@@ -566,7 +566,10 @@ def run_study(
     write_csv(rail, out / "rail.csv")
     timings["evaluate_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    report(StudyProgress("robustness", "panel of " + ", ".join(j[0] for j in jobs)))
+    report(StudyProgress("robustness", "panel of " + ", ".join(j[0] for j in jobs) + (
+        "" if config.panel_wear_life is None else
+        f", with a wear evolution of each to {config.panel_wear_life.mileage_km:.0f} km "
+        "(about 2 min a profile, docs/robustness.md)")))
     panel_bands = {j[0]: bands[j[5] if j[5] is not None else config.cases[0]].limits
                    for j in jobs}
     try:

@@ -27,7 +27,15 @@ evaluation computes, for each compared profile, the figures of
 * ``loaded_gbt5599``: every GB/T 5599-2019 criterion of the paper's
   objective passes with the loaded wagon;
 * ``loaded_objective``: the loaded wagon's f is no worse than the
-  reference's by more than two paired standard errors.
+  reference's by more than two paired standard errors;
+* ``wear_life``: the mileage to the first re-profiling limit on the freight
+  duty (:mod:`treadopt.study.wear_life`, USFD law) is no shorter than the
+  reference's by more than :data:`WEAR_LIFE_TOLERANCE` (the resolution of the
+  panel's coarse wear evolution);
+* ``worn_conicity``: the equivalent conicity at 3 mm at 100 000 km (median of
+  the states of the last 20 000 km) is no higher than the reference's plus
+  :data:`WORN_CONICITY_MARGIN` (a high worn conicity lowers the critical
+  speed: the tread hunts once worn).
 
 References
 ----------
@@ -46,7 +54,9 @@ References
 
 from __future__ import annotations
 
+import contextlib
 import math
+import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -59,6 +69,7 @@ from treadopt.contact.table import build_contact_table
 from treadopt.errors import ContactError, InfeasibleProfileError, InputError
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
+from treadopt.study.wear_life import PanelWearSettings, WearLifeFigures, panel_wear_life
 
 __all__ = [
     "GAUGES_MM",
@@ -95,6 +106,13 @@ _Y = np.arange(-180, 181) * 0.05e-3
 SERVICE_SPEED_KMH = 120.0
 #: Margin of the wear-concentration rule over the reference (share, -).
 WEAR_SHARE_MARGIN = 0.05
+#: Relative shortfall of the first-limit mileage against the reference's that the
+#: wear-life rule tolerates (the resolution of the panel's 0.5 mm steps and one
+#: seed, docs/robustness.md "Wear life").
+WEAR_LIFE_TOLERANCE = 0.10
+#: Margin of the worn-conicity rule over the reference's worn conicity (-): about
+#: 20 km/h of conservative critical speed near LM's conicity (docs/robustness.md).
+WORN_CONICITY_MARGIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -263,6 +281,10 @@ class RobustnessFigures:
         ``f_seeds``, ``f1`` ... ``f5``, ``status``).
     loaded_verdicts : dict or None
         ``{"f1": "pass" | "fail" | None, ...}`` against the loaded criteria.
+    wear_life : WearLifeFigures or None
+        The panel's wear evolution (:func:`treadopt.study.wear_life.panel_wear_life`).
+    wear_life_note : str or None
+        Why ``wear_life`` is None (not asked for, or the evolution failed).
     """
 
     name: str
@@ -273,6 +295,8 @@ class RobustnessFigures:
     median_kmh: float | None = None
     loaded: dict | None = None
     loaded_verdicts: dict | None = None
+    wear_life: WearLifeFigures | None = None
+    wear_life_note: str | None = None
 
 
 @dataclass(frozen=True)
@@ -373,7 +397,48 @@ def robustness_rules(figures: RobustnessFigures, reference: RobustnessFigures,
         ok, limit = fl <= flr + 2.0 * se, f"<= {reference.name}'s {flr:.3f} + 2 SE ({2 * se:.3f})"
     rules.append(Rule("loaded_objective", "objective f, loaded wagon",
                       "n/a" if fl is None else f"{fl:.3f}", limit, _verdict(ok)))
+    rules += _wear_life_rules(figures, reference)
     return tuple(rules)
+
+
+def _wear_life_rules(figures: RobustnessFigures, reference: RobustnessFigures
+                     ) -> list[Rule]:
+    """The ``wear_life`` and ``worn_conicity`` rules (module docstring)."""
+    w, wr = figures.wear_life, reference.wear_life
+    tol = WEAR_LIFE_TOLERANCE
+    note = figures.wear_life_note or "not computed"
+    ok, limit = None, "n/a"
+    if w is not None and wr is not None:
+        life, ref_life = w.life_km, wr.life_km
+        if ref_life is not None:
+            need = (1.0 - tol) * ref_life
+            limit = (f">= {reference.name}'s {ref_life:.0f} km - {100 * tol:.0f} % "
+                     f"({need:.0f} km)")
+            # a tread that outlasts its run lasts at least reached_km
+            ok = (life if life is not None else w.reached_km) >= need
+            if life is None and w.reached_km < need:
+                ok = None  # the run was too short to tell
+        else:  # the reference outlasts its run: only a clearly shorter life is known
+            need = (1.0 - tol) * wr.reached_km
+            limit = (f">= {reference.name}'s (> {wr.reached_km:.0f} km, not reached) "
+                     f"- {100 * tol:.0f} %")
+            ok = False if (life is not None and life < need) else None
+    rules = [Rule("wear_life", "mileage to the first re-profiling limit",
+                  f"n/a ({note})" if w is None else w.life_text(), limit, _verdict(ok))]
+    c = None if w is None else w.conicity
+    cr = None if wr is None else wr.conicity
+    ok, limit = None, "n/a"
+    if cr is not None:
+        limit = f"<= {reference.name}'s {cr:.3f} + {WORN_CONICITY_MARGIN:g}"
+        if c is not None:
+            ok = c <= cr + WORN_CONICITY_MARGIN
+    target = (w or wr).target_km if (w or wr) is not None else None
+    name = ("conicity at 3 mm, worn" if target is None
+            else f"conicity at 3 mm at {target:.0f} km")
+    rules.append(Rule("worn_conicity", name,
+                      f"n/a ({note})" if w is None else w.conicity_text(), limit,
+                      _verdict(ok)))
+    return rules
 
 
 def _runner_with(runner, drop: tuple[str, ...] = (), **changes):
@@ -398,7 +463,8 @@ def with_seeds(design, seeds):
 
 
 def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criteria_loaded: dict,
-                        critical: dict | None = None) -> RobustnessFigures:
+                        critical: dict | None = None,
+                        wear_life: PanelWearSettings | None = None) -> RobustnessFigures:
     """The panel's figures of one profile (top-level: picklable for a process pool).
 
     Parameters
@@ -413,6 +479,10 @@ def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criter
     critical : dict, optional
         The final evaluation's critical-speed figures (``conservative_kmh``,
         ``median_kmh``), km/h.
+    wear_life : PanelWearSettings, optional
+        Run the panel's wear evolution of ``wheel`` on ``design.rail`` here
+        (serially; :func:`robustness_stage` runs it on its pool instead);
+        None: no wear-life figures (``wear_life_note`` says so).
 
     Returns
     -------
@@ -433,17 +503,21 @@ def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criter
     loaded = seed_objective(wheel, loaded_design, keep_also=work)
     share, start = work.strip(STRIP_WIDTH)
     critical = critical or {}
+    life = None if wear_life is None else panel_wear_life(wheel, library.get(design.rail),
+                                                          wear_life)
     return RobustnessFigures(
         name, geometry,
         None if not math.isfinite(share) else share,
         None if not math.isfinite(start) else start,
         critical.get("conservative_kmh"), critical.get("median_kmh"),
-        loaded, verdicts(loaded, criteria_loaded) if loaded.get("status") == "ok" else None)
+        loaded, verdicts(loaded, criteria_loaded) if loaded.get("status") == "ok" else None,
+        life, None if wear_life is not None else "wear life not asked for")
 
 
 def robustness_panel(figures: dict[str, RobustnessFigures], reference: str,
                      band: tuple[float, float] | dict[str, tuple[float, float]], *,
-                     resolution_kmh: float = 5.0, seeds=(), loaded_wagon: str = "k2-loaded"
+                     resolution_kmh: float = 5.0, seeds=(), loaded_wagon: str = "k2-loaded",
+                     wear_life: PanelWearSettings | None = None, wear_life_s: float | None = None
                      ) -> dict:
     """The panel of every profile against ``reference`` (the ``summary.json`` entry).
 
@@ -451,7 +525,8 @@ def robustness_panel(figures: dict[str, RobustnessFigures], reference: str,
     judged against its own case's g3 band; profiles not named take the
     first band given).  A profile ``passed`` when none of its rules fails
     (``n/a`` is not a failure: a figure the run did not compute is shown as
-    such).
+    such).  ``wear_life`` (the settings of the wear evolution, None when it
+    was not run) and ``wear_life_s`` (its wall time) are recorded.
     """
     if reference not in figures:
         raise InputError("reference", reference, f"one of {sorted(figures)}")
@@ -471,24 +546,42 @@ def robustness_panel(figures: dict[str, RobustnessFigures], reference: str,
             "wear_strip_start_mm": None if fig.wear_strip_start is None
             else fig.wear_strip_start / MM,
             "loaded": fig.loaded, "loaded_verdicts": fig.loaded_verdicts,
+            "wear_life": None if fig.wear_life is None else fig.wear_life.to_dict(),
+            "wear_life_note": fig.wear_life_note,
             "band": [float(own[0]), float(own[1])]}
     seeds = [int(s) for s in seeds]
     return {"reference": reference, "band": [float(default[0]), float(default[1])],
             "resolution_kmh": float(resolution_kmh), "loaded_wagon": loaded_wagon,
             "seeds": seeds, "seeds_text": f"irregularity seeds {seeds}" if seeds else "",
+            "wear_life": None if wear_life is None else wear_life.to_dict(),
+            "wear_life_s": wear_life_s,
             "profiles": profiles}
 
 
 def panel_lines(panel: dict) -> list[str]:
-    """One line per profile for the terminal: passed, or the rules it fails."""
+    """Lines for the terminal: per profile passed, or the rules it fails; then per
+    profile its wear life (first limit, worn conicity, each with its verdict)."""
     out = []
-    for name, entry in panel.get("profiles", {}).items():
+    profiles = panel.get("profiles", {})
+    for name, entry in profiles.items():
         if entry["passed"]:
             out.append(f"robustness {name}: passes every rule")
         else:
             bad = [r for r in entry["rules"] if r["verdict"] == "fail"]
             out.append(f"robustness {name}: FAILS " + "; ".join(
                 f"{r['name']} {r['value']} (limit {r['limit']})" for r in bad))
+    for name, entry in profiles.items():
+        rules = {r["key"]: r for r in entry["rules"]}
+        if "wear_life" not in rules:
+            continue
+        parts = []
+        for key, label in (("wear_life", "first re-profiling limit"),
+                           ("worn_conicity", rules.get("worn_conicity", {}).get("name", ""))):
+            r = rules.get(key)
+            if r is not None:
+                verdict = r["verdict"].upper() if r["verdict"] == "fail" else r["verdict"]
+                parts.append(f"{label} {r['value']}: {verdict}")
+        out.append(f"wear life {name}: " + "; ".join(parts))
     return out
 
 
@@ -515,6 +608,8 @@ def robustness_stage(config, jobs: list[tuple], outcomes: list, bands: dict[str,
     dict
         :func:`robustness_panel`; the other load state is the loaded 转K2
         (``k2-loaded``), or the empty one when the study's wagon is ``k2-loaded``.
+        With ``config.panel_wear_life`` set, every profile's wear evolution
+        (:func:`wear_lives`) adds the wear-life rules; None: they are n/a.
     """
     from treadopt.assess.assessment import objective_criteria
     from treadopt.study.config import load_wagon
@@ -527,11 +622,52 @@ def robustness_stage(config, jobs: list[tuple], outcomes: list, bands: dict[str,
     panel_jobs = [(job[0], job[1], job[2], with_wagon(job[2], wagon), criteria, out.critical)
                   for job, out in zip(jobs, outcomes, strict=True)]
     figures = parallel_map(evaluate_robustness, panel_jobs, workers)
+    settings = config.panel_wear_life
+    wall = None
+    if settings is None:
+        note = "not computed: panel_wear_life is off (the quick preset)"
+        figures = [replace(f, wear_life_note=note) for f in figures]
+    else:
+        t0 = time.perf_counter()
+        lives = wear_lives([(job[0], job[1], job[2].rail) for job in jobs], settings, workers)
+        wall = time.perf_counter() - t0
+        figures = [replace(f, wear_life=life, wear_life_note=note)
+                   for f, (life, note) in zip(figures, lives, strict=True)]
     reference = jobs[0][0]
     seeds = dict(jobs[0][2].runner.options).get("seeds", ())
     return robustness_panel({f.name: f for f in figures}, reference, bands,
                             resolution_kmh=config.conicity_study.speed_tolerance_kmh,
-                            seeds=seeds, loaded_wagon=other)
+                            seeds=seeds, loaded_wagon=other, wear_life=settings,
+                            wear_life_s=wall)
+
+
+def wear_lives(profiles: list[tuple[str, Profile, str]], settings: PanelWearSettings,
+               workers: int) -> list[tuple[WearLifeFigures | None, str | None]]:
+    """The panel's wear evolution of every ``(name, wheel, rail name)``, one after
+    the other, each step's runs spread over ``workers`` processes (16 runs a
+    step on 2 seeds, 8 on 1: better balanced than one profile per process).
+
+    Returns ``(figures, None)`` per profile, or ``(None, reason)`` when its
+    evolution failed outright (a worn profile that cannot be rebuilt, bad
+    input): the other profiles keep theirs.
+    """
+    from treadopt.errors import TreadoptError
+
+    backend = None
+    if workers > 1:
+        from treadopt.optimize.backends import ProcessBackend
+
+        backend = ProcessBackend(workers)
+    out = []
+    with backend or contextlib.nullcontext():
+        for name, wheel, rail in profiles:
+            try:
+                out.append((panel_wear_life(wheel, library.get(rail), settings,
+                                            map_fn=None if backend is None else backend.map),
+                            None))
+            except TreadoptError as exc:
+                out.append((None, f"the wear evolution of {name} failed: {exc}"))
+    return out
 
 
 def other_load_state(config) -> str:
