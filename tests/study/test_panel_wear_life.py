@@ -106,7 +106,7 @@ def test_panel_terminal_and_report_show_the_wear_life_side_by_side():
     assert "Wear life" in html and "usfd law" in html
     assert "81606 km (Sh_mm max 36 mm, left wheel)" in html
     # no wear evolution: the rows say n/a and why
-    off = {n: _fig(n, None, "not computed: panel_wear_life is off (the quick preset)")
+    off = {n: _fig(n, None, "not computed: panel_wear_life is off (always in --quick)")
            for n in ("LM", "Des1")}
     html = render_html("t", [robustness_section(robustness_panel(off, "LM", BAND))])
     assert "not computed: panel_wear_life is off" in html

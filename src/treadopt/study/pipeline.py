@@ -569,7 +569,7 @@ def run_study(
     report(StudyProgress("robustness", "panel of " + ", ".join(j[0] for j in jobs) + (
         "" if config.panel_wear_life is None else
         f", with a wear evolution of each to {config.panel_wear_life.mileage_km:.0f} km "
-        "(about 2 min a profile, docs/robustness.md)")))
+        "(docs/robustness.md, \"Wear life\")")))
     panel_bands = {j[0]: bands[j[5] if j[5] is not None else config.cases[0]].limits
                    for j in jobs}
     try:

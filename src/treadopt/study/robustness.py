@@ -625,7 +625,7 @@ def robustness_stage(config, jobs: list[tuple], outcomes: list, bands: dict[str,
     settings = config.panel_wear_life
     wall = None
     if settings is None:
-        note = "not computed: panel_wear_life is off (the quick preset)"
+        note = "not computed: panel_wear_life is off (always in --quick)"
         figures = [replace(f, wear_life_note=note) for f in figures]
     else:
         t0 = time.perf_counter()
