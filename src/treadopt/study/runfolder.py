@@ -112,9 +112,22 @@ def resume_changes(config: StudyConfig, out_dir: str | os.PathLike) -> list[str]
         raise ConfigError(f"--resume: {path} is not a treadopt run settings record; run "
                           "without --resume to start afresh")
     new = run_record(config)
-    return (_differences(_same_wagon(old.get("config")), _same_wagon(new["config"]))
+    old_config = _added_later(old.get("config"), new["config"])
+    return (_differences(_same_wagon(old_config), _same_wagon(new["config"]))
             + _differences(old.get("wagon_parameters"), new["wagon_parameters"],
                            "wagon parameter "))
+
+
+#: Settings added after runs were recorded that only the stages after the final
+#: evaluation read (the robustness panel), which a stopped run never keeps: a record
+#: without them resumes with the current value.
+ADDED_LATER = ("panel_wear_life",)
+
+
+def _added_later(old: Any, new: dict) -> Any:
+    if not isinstance(old, dict):
+        return old
+    return {**{k: new[k] for k in ADDED_LATER if k in new and k not in old}, **old}
 
 
 def _same_wagon(config: Any) -> Any:
