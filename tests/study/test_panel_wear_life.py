@@ -108,8 +108,12 @@ def test_panel_terminal_and_report_show_the_wear_life_side_by_side():
     # no wear evolution: the rows say n/a and why
     off = {n: _fig(n, None, "not computed: panel_wear_life is off (always in --quick)")
            for n in ("LM", "Des1")}
-    html = render_html("t", [robustness_section(robustness_panel(off, "LM", BAND))])
+    off_panel = robustness_panel(off, "LM", BAND)
+    html = render_html("t", [robustness_section(off_panel)])
     assert "not computed: panel_wear_life is off" in html
+    # the terminal says it once, not two n/a figures per profile
+    lines = [x for x in panel_lines(off_panel) if x.startswith("wear life")]
+    assert lines == ["wear life: not computed: panel_wear_life is off (always in --quick)"]
 
 
 def test_figures_from_a_constructed_history():

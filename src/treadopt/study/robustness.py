@@ -570,6 +570,11 @@ def panel_lines(panel: dict) -> list[str]:
             bad = [r for r in entry["rules"] if r["verdict"] == "fail"]
             out.append(f"robustness {name}: FAILS " + "; ".join(
                 f"{r['name']} {r['value']} (limit {r['limit']})" for r in bad))
+    if panel.get("wear_life") is None:  # not run for any profile: say so once
+        notes = {e.get("wear_life_note") for e in profiles.values() if e.get("wear_life_note")}
+        if notes:
+            out.append("wear life: " + "; ".join(sorted(notes)))
+        return out
     for name, entry in profiles.items():
         rules = {r["key"]: r for r in entry["rules"]}
         if "wear_life" not in rules:
