@@ -260,6 +260,8 @@ def test_the_docs_list_every_study_key_with_its_default(section, attr):
 
     config = StudyConfig() if attr is None else getattr(StudyConfig(), attr)
     rows = _doc_rows(section)
+    if attr == "mpga":  # the design resolution is given in mm at the config boundary
+        rows["resolution"] = rows.pop("resolution_mm")
     assert sorted(rows) == sorted(f.name for f in fields(config))
     for f in fields(config):
         default = getattr(config, f.name)

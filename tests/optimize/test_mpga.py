@@ -347,3 +347,40 @@ def test_initial_designs_outside_the_box_are_refused():
     with pytest.raises(InputError, match="initial"):
         MPGA(benchmark_problem("hartmann3"), MPGAConfig(n_populations=2, population_size=2),
              seed=0, initial=np.full((5, 3), 0.5))
+
+
+def test_design_resolution_snaps_every_evaluated_design_and_shares_one_evaluation():
+    # MPGAConfig.resolution: the decoded vector is snapped to lower + k * step inside the
+    # box before it is evaluated, reported or cached; chromosomes decoding to one grid
+    # point are one evaluation (hartmann3 on [0, 1]^3, 20 bits per variable)
+    step = 0.01
+    problem = Counting(benchmark_problem("hartmann3"))
+    res = minimize(problem, MPGAConfig(max_generations=40, resolution=step), seed=5)
+    X = np.array(problem.rows)
+    k = (X - problem.lower) / step
+    np.testing.assert_allclose(k, np.round(k), atol=1e-9)  # on the grid
+    assert np.all(X >= problem.lower) and np.all(X <= problem.upper)
+    assert len(set(problem.rows)) == len(problem.rows)  # each grid point computed once
+    assert len(problem.rows) == res.n_evaluations - res.cache_hits
+    kb = (res.best_x - problem.lower) / step
+    np.testing.assert_allclose(kb, np.round(kb), atol=1e-9)  # the reported design too
+    # the encoding's step (1e-6) gives distinct designs the 0.01 grid merges: more hits
+    fine = minimize(benchmark_problem("hartmann3"), MPGAConfig(max_generations=40), seed=5)
+    assert res.cache_hits / res.n_evaluations > fine.cache_hits / fine.n_evaluations
+    # still the Hartmann-3 minimum (-3.86278 at (0.1146, 0.5556, 0.8525); Hartmann's
+    # function as tabulated by Dixon & Szegö 1978) to the grid's accuracy
+    assert res.best_f < -3.85
+
+
+@pytest.mark.parametrize("bad", [0.0, -1e-5, float("nan"), float("inf"), "0.01", True])
+def test_design_resolution_must_be_a_positive_number(bad):
+    with pytest.raises(InputError, match="resolution"):
+        MPGAConfig(resolution=bad)
+
+
+def test_design_resolution_is_recorded_only_when_set():
+    # older run records and GA keys have no resolution key: unset keeps them equal
+    assert "resolution" not in MPGAConfig().to_dict()
+    cfg = MPGAConfig(resolution=1e-5)
+    assert cfg.to_dict()["resolution"] == 1e-5
+    assert MPGAConfig.from_dict(cfg.to_dict()) == cfg

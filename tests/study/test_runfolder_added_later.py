@@ -24,3 +24,22 @@ def test_record_without_a_later_panel_setting_resumes_and_other_changes_still_co
     path.write_text(json.dumps(record))
     changes = resume_changes(config, tmp_path)
     assert len(changes) == 1 and changes[0].startswith("objective_seeds = 99 there")
+
+
+def test_robust_preset_design_resolution_is_in_mm_at_the_config_boundary():
+    # [mpga] resolution_mm in TOML and run records, MPGAConfig.resolution in m inside
+    import pytest
+
+    from treadopt.errors import ConfigError, InputError
+
+    robust = StudyConfig.robust()
+    assert robust.mpga.resolution == 1e-5 and StudyConfig().mpga.resolution is None
+    d = robust.to_dict()
+    assert d["mpga"]["resolution_mm"] == pytest.approx(0.01) and "resolution" not in d["mpga"]
+    assert StudyConfig.from_dict(d, StudyConfig()).mpga == robust.mpga
+    assert StudyConfig.from_dict({"mpga": {"resolution_mm": 0}}, robust).mpga.resolution is None
+    assert StudyConfig.from_dict({"mpga": {"resolution_mm": 0.1}}).mpga.resolution == 1e-4
+    with pytest.raises(ConfigError, match="resolution_mm"):
+        StudyConfig.from_dict({"mpga": {"resolution": 1e-5}})
+    with pytest.raises(InputError, match="resolution_mm"):
+        StudyConfig.from_dict({"mpga": {"resolution_mm": -1}})

@@ -6,7 +6,9 @@ settings, measured with an independent re-implementation; docs/mpga.md
 section 5); with a
 deterministic objective a repeat costs nothing.  The key is the packed
 chromosome (``numpy.packbits`` bytes), which maps one-to-one to the decoded
-design vector for a fixed encoding.
+design vector for a fixed encoding; with a design resolution
+(``MPGAConfig.resolution``) it is the snapped design vector instead, so that
+chromosomes decoding to one grid point share one evaluation.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from treadopt.errors import InputError
 from treadopt.optimize.base import EvaluationBatch
 
 __all__ = ["CachedEntry", "EvaluationCache", "chromosome_keys"]
@@ -68,6 +71,7 @@ class EvaluationCache:
         self,
         chrom: np.ndarray,
         evaluate: Callable[[np.ndarray], EvaluationBatch],
+        keys: list[bytes] | None = None,
     ) -> tuple[EvaluationBatch, int]:
         """Evaluate the rows of ``chrom``, computing only unseen chromosomes.
 
@@ -78,6 +82,10 @@ class EvaluationCache:
         evaluate : callable
             ``evaluate(rows_index) -> EvaluationBatch`` for the given row
             indices of ``chrom`` (the caller decodes and dispatches them).
+        keys : list of bytes, optional
+            One key per row instead of the packed chromosomes (e.g. the
+            snapped design vector of ``MPGAConfig.resolution``); rows with
+            equal keys are one evaluation.
 
         Returns
         -------
@@ -85,7 +93,9 @@ class EvaluationCache:
             The batch for all ``n`` rows in order, and the number of rows
             served without computing (repeats, also within this batch).
         """
-        keys = chromosome_keys(chrom)
+        keys = chromosome_keys(chrom) if keys is None else list(keys)
+        if len(keys) != len(chrom):
+            raise InputError("keys", f"{len(keys)} keys", f"one per chromosome ({len(chrom)})")
         if not self.enabled:  # compute every row; entries still kept for look-ups
             batch = evaluate(np.arange(len(keys)))
             for j, key in enumerate(keys):

@@ -145,6 +145,15 @@ class MPGAConfig:
         exceed every feasible objective.
     use_cache : bool
         Serve repeated chromosomes from the evaluation cache.
+    resolution : float or None
+        Grid step of the decoded design variables (problem units, > 0), or
+        None (default: the encoding's own step, the textbook's).  With a step
+        the decoded vector is snapped to ``lower + k * resolution`` (inside
+        the box) before it is evaluated or reported, and the cache is keyed
+        by the snapped vector: chromosomes that differ only below the step are
+        one design, evaluated once.  For a design whose objective comes from
+        chaotic simulations, differences far below what can be made or
+        measured only re-draw the simulations' scatter (docs/mpga.md).
     """
 
     n_populations: int = 5
@@ -163,6 +172,7 @@ class MPGAConfig:
     insertion_rate: float = 1.0
     infeasible_objective: float = 1.0e10
     use_cache: bool = True
+    resolution: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "pc_range", tuple(float(v) for v in self.pc_range))
@@ -190,6 +200,13 @@ class MPGAConfig:
             raise InputError("selective_pressure", self.selective_pressure, "[1, 2]")
         if not 0.0 < self.insertion_rate <= 1.0:
             raise InputError("insertion_rate", self.insertion_rate, "(0, 1]")
+        if self.resolution is not None:
+            if isinstance(self.resolution, bool) or not isinstance(self.resolution,
+                                                                   int | float):
+                raise InputError("resolution", self.resolution, "None or a number > 0")
+            if not (np.isfinite(self.resolution) and self.resolution > 0.0):
+                raise InputError("resolution", self.resolution, "None or finite > 0")
+            object.__setattr__(self, "resolution", float(self.resolution))
         if not (np.isfinite(self.infeasible_objective) and self.infeasible_objective < 1e300):
             raise InputError("infeasible_objective", self.infeasible_objective,
                              "finite, < 1e300")
@@ -209,6 +226,8 @@ class MPGAConfig:
         d = asdict(self)
         d["pc_range"] = list(self.pc_range)
         d["pm_range"] = list(self.pm_range)
+        if d["resolution"] is None:  # unset: records (and GA keys) of older runs stay equal
+            del d["resolution"]
         return d
 
     @classmethod
@@ -566,8 +585,15 @@ class MPGA:
     # -- evaluation -------------------------------------------------------
 
     def _decode(self, chrom: np.ndarray) -> np.ndarray:
-        return ops.bs2rv(chrom, self.lower, self.upper, self.config.precision_bits,
-                         self.config.gray)
+        X = ops.bs2rv(chrom, self.lower, self.upper, self.config.precision_bits,
+                      self.config.gray)
+        step = self.config.resolution
+        if step is None:
+            return X
+        # the grid from the lower bound, kept inside the box
+        k_max = np.floor((self.upper - self.lower) / step + 1e-9)
+        k = np.clip(np.round((X - self.lower) / step), 0.0, k_max)
+        return self.lower + k * step
 
     def _evaluate(
         self, chrom: np.ndarray, cache: EvaluationCache, problem: Problem | None = None
@@ -584,8 +610,15 @@ class MPGA:
             self._log_inferior(X, batch)
             return batch
 
-        batch, hits = cache.lookup(chrom, compute)
+        batch, hits = cache.lookup(chrom, compute, keys=self._cache_keys(chrom))
         return self._effective(batch), batch, hits
+
+    def _cache_keys(self, chrom: np.ndarray) -> list[bytes]:
+        """Cache keys of the rows of ``chrom``: the packed chromosomes, or with a
+        design resolution the snapped design vectors (one design per grid point)."""
+        if self.config.resolution is None:
+            return chromosome_keys(chrom)
+        return [row.tobytes() for row in np.ascontiguousarray(self._decode(chrom))]
 
     def _effective(self, batch: EvaluationBatch) -> np.ndarray:
         worst = self.config.infeasible_objective
@@ -608,18 +641,17 @@ class MPGA:
         worst = self.config.infeasible_objective
         chrom = np.concatenate([s.elite_chrom, s.chrom.reshape(-1, s.chrom.shape[2])])
         objv = np.concatenate([s.elite_f, s.objv.reshape(-1)])
-        entries = [s.cache.get(k) for k in chromosome_keys(chrom)]
+        entries = [s.cache.get(k) for k in self._cache_keys(chrom)]
         usable = np.array([e is not None and e.status == OK for e in entries]) & (objv < worst)
         if not usable.any():
             return self.problem
         best = int(np.argmin(np.where(usable, objv, np.inf)))
         return race(np.asarray(entries[best].values, dtype=float))
 
-    @staticmethod
-    def _raced(chrom: np.ndarray, cache: EvaluationCache) -> np.ndarray:
+    def _raced(self, chrom: np.ndarray, cache: EvaluationCache) -> np.ndarray:
         """``(N, P)`` True where the individual was raced out (never an elite)."""
         n_pop, size, n_bits = chrom.shape
-        entries = [cache.get(k) for k in chromosome_keys(chrom.reshape(-1, n_bits))]
+        entries = [cache.get(k) for k in self._cache_keys(chrom.reshape(-1, n_bits))]
         return np.array([e is not None and e.status == RACED for e in entries],
                         dtype=bool).reshape(n_pop, size)
 
@@ -763,7 +795,7 @@ class MPGA:
             elite_f = s.objv[np.arange(s.objv.shape[0]), idx]
             elite_chrom = s.chrom[np.arange(s.objv.shape[0]), idx]
         best = int(np.argmin(elite_f))
-        entry = s.cache.get(chromosome_keys(elite_chrom[best : best + 1])[0])
+        entry = s.cache.get(self._cache_keys(elite_chrom[best : best + 1])[0])
         names = s.cache.value_names
         values = np.array(entry.values if entry else (np.nan,) * len(names), dtype=float)
         status = entry.status if entry else "unknown"

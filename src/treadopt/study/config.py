@@ -35,6 +35,9 @@ MIN_STRAIGHT_DURATION = 6.0
 #: standard error of a design's f at the default N = 5 and 1/28 of the LM - best
 #: design difference (docs/objective-seeds.md section 3).
 GA_STOP_TOLERANCE = 1e-3
+#: Design resolution of the robust study's GA [m]: designs closer than 0.01 mm in every
+#: variable are one design (MPGAConfig.resolution; docs/robustness.md "Design resolution").
+ROBUST_DESIGN_RESOLUTION = 1e-5
 #: Study presets: the paper's and the robust, life-aware one (docs/robustness.md).
 PRESETS = ("paper", "robust")
 _METHODS = ("mpga", "nsga2")
@@ -509,12 +512,15 @@ class StudyConfig:
         limit of LM's share + 0.05, the stability check against LM's
         conservative critical speed and 1.1 x 120 km/h, and the comparison on
         30 unseen seeds (2 with ``quick``); the GA's candidates raced against
-        its best design (``race_alpha`` 0.05; quick's 2 seeds are too few to race).
+        its best design (``race_alpha`` 0.05; quick's 2 seeds are too few to race);
+        designs within :data:`ROBUST_DESIGN_RESOLUTION` of each other are one design
+        of the GA (its cache serves them).
         """
         base = cls.quick() if quick else cls()
         settings = {"preset": "robust", "loaded_share": 0.5, "tolerance_constraint": True,
                     "wear_share_margin": 0.05, "stability_rule": "lm",
-                    "unseen_seeds": 2 if quick else 30, "race_alpha": 0.05}
+                    "unseen_seeds": 2 if quick else 30, "race_alpha": 0.05,
+                    "mpga": replace(base.mpga, resolution=ROBUST_DESIGN_RESOLUTION)}
         return replace(base, **{**settings, **changes})
 
     def to_dict(self) -> dict[str, Any]:
@@ -529,6 +535,8 @@ class StudyConfig:
             d["wagon"] = os.fspath(d["wagon"])
         d["conicity_study"] = asdict(self.conicity_study)
         d["mpga"] = self.mpga.to_dict()
+        if "resolution" in d["mpga"]:  # the profile problem's design variables are lengths
+            d["mpga"]["resolution_mm"] = d["mpga"].pop("resolution") * 1e3
         d["nsga2"] = asdict(self.nsga2)
         d["panel_wear_life"] = (None if self.panel_wear_life is None
                                 else self.panel_wear_life.to_dict())
@@ -562,7 +570,8 @@ class StudyConfig:
         if "mpga" in changes:
             if not isinstance(changes["mpga"], dict):
                 raise ConfigError("[mpga] must be a table")
-            changes["mpga"] = MPGAConfig.from_dict({**base.mpga.to_dict(), **changes["mpga"]})
+            changes["mpga"] = MPGAConfig.from_dict({**base.mpga.to_dict(),
+                                                    **_mpga_table(changes["mpga"])})
         for name in ("cases", "case1_bounds_mm", "case2_bounds_mm"):
             if isinstance(changes.get(name), list):
                 changes[name] = tuple(tuple(v) if isinstance(v, list) else v
@@ -588,6 +597,21 @@ class StudyConfig:
                 and not Path(wagon).is_absolute()):
             data["wagon"] = os.fspath(path.parent / wagon)
         return cls.from_dict(data, base)
+
+
+def _mpga_table(table: dict) -> dict:
+    """The study's [mpga] table in MPGAConfig's units: ``resolution_mm`` [mm] to
+    ``resolution`` [m] (0: none, the encoding's own step)."""
+    if "resolution" in table:
+        raise ConfigError("[mpga] resolution: give resolution_mm, the design resolution in mm")
+    if "resolution_mm" not in table:
+        return table
+    out = {k: v for k, v in table.items() if k != "resolution_mm"}
+    v = table["resolution_mm"]
+    if isinstance(v, bool) or not isinstance(v, int | float) or not (v >= 0 and v < 1e3):
+        raise InputError("[mpga] resolution_mm", v, "a number in [0, 1000) mm (0: none)")
+    out["resolution"] = None if v == 0 else float(v) * 1e-3
+    return out
 
 
 #: Largest |coordinate| [mm] of a design point: the tread region of a wheel profile (LM:
