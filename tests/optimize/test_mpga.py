@@ -364,6 +364,12 @@ def test_design_resolution_snaps_every_evaluated_design_and_shares_one_evaluatio
     assert len(problem.rows) == res.n_evaluations - res.cache_hits
     kb = (res.best_x - problem.lower) / step
     np.testing.assert_allclose(kb, np.round(kb), atol=1e-9)  # the reported design too
+    # the ranking (the study's Des candidates) lists evaluated grid points with their f
+    assert res.ranking_x.shape[1] == 3 and len(res.ranking_x) >= 2
+    np.testing.assert_allclose(res.ranking_x[0], res.best_x)
+    evaluated = dict(zip(problem.rows, range(len(problem.rows)), strict=True))
+    assert all(tuple(x) in evaluated for x in res.ranking_x)
+    assert res.ranking_f[0] == res.best_f and np.all(np.diff(res.ranking_f) >= 0)
     # the encoding's step (1e-6) gives distinct designs the 0.01 grid merges: more hits
     fine = minimize(benchmark_problem("hartmann3"), MPGAConfig(max_generations=40), seed=5)
     assert res.cache_hits / res.n_evaluations > fine.cache_hits / fine.n_evaluations
@@ -376,6 +382,20 @@ def test_design_resolution_snaps_every_evaluated_design_and_shares_one_evaluatio
 def test_design_resolution_must_be_a_positive_number(bad):
     with pytest.raises(InputError, match="resolution"):
         MPGAConfig(resolution=bad)
+
+
+def test_a_grid_point_survives_encoding_and_snapping():
+    # a seed on the grid (study/band.py samples on it) is the design the GA evaluates:
+    # rv2bs -> bs2rv moves it by at most one encoding step (1e-6 of the range), far below
+    # half the grid step, and snap returns the grid point
+    from treadopt.optimize import operators as ops
+
+    lo, hi, step = np.array([0.085, 0.4, -0.0259]), np.array([0.14, 0.7, -0.0251]), 1e-5
+    rng = np.random.default_rng(3)
+    X = ops.snap(lo + rng.random((50, 3)) * (hi - lo), lo, hi, step)
+    back = ops.snap(ops.bs2rv(ops.rv2bs(X, lo, hi, 20, True), lo, hi, 20, True), lo, hi, step)
+    np.testing.assert_allclose(back, X, rtol=0, atol=1e-12)
+    assert ops.snap(X, lo, hi, None) is X
 
 
 def test_design_resolution_is_recorded_only_when_set():

@@ -160,6 +160,15 @@ def test_tolerance_set_takes_the_points_of_a_cone_that_holds_the_band(cones):
         for rail, geometry in setups:
             assert lo < design_conicity(wheel, cfg, rail, geometry) < hi
     assert band.to_json()["sample_treads_in_band_at_every_setup"] == len(band.tolerance_seeds)
+    # on the robust GA's 0.01 mm design grid the seeds are grid points, so the GA evaluates
+    # the very designs rule 6 checked (MPGAConfig.resolution snaps every decoded design)
+    step = 1e-5
+    cfg_g, grid = case_band(replace(design_for(study, 1), tolerance_setups=setups), study,
+                            99 * KMH, 0.01, resolution=step)
+    assert grid.tolerance_seeds and grid.resolution == step
+    for x in grid.seeds + grid.tolerance_seeds:
+        k = (np.array(x) - np.asarray(cfg_g.lower)) / step
+        np.testing.assert_allclose(k, np.round(k), atol=1e-6)
 
 
 def test_no_cone_holding_the_band_keeps_the_rule_2_choice(cones, monkeypatch):

@@ -188,3 +188,24 @@ def test_panel_wear_life_agrees_with_run_wear_on_a_tiny_duty():
     # 3 000 km reaches no limit on LM (Sh 27 mm new, 36 mm limit; 27.7 mm here)
     assert got.limit_km is None and got.life_text() == "not reached by 3000 km"
     assert math.isfinite(got.wall_s)
+
+
+def test_a_case_without_g3_band_has_no_tolerance_verdict_and_the_panel_still_runs():
+    # a Des from a stability-check case (band.py rule 3c: g3 replaced by the direct
+    # stability check, limits NO_BAND) used to stop the whole panel ("band invalid");
+    # its conicity rule is n/a with the figures shown, the other rules still judged
+    from treadopt.study.band import NO_BAND
+
+    lm, des = _fig("LM", _life()), _fig("Des2", _life())
+    rules = {r.key: r for r in robustness_rules(des, lm, NO_BAND)}
+    assert rules["conicity_tolerance"].verdict == "n/a"
+    assert rules["conicity_tolerance"].value == "0.100-0.120 over 2 set-ups"
+    assert "no g3 band" in rules["conicity_tolerance"].limit
+    assert rules["conicity_shape"].verdict == "pass" and rules["wear_life"].verdict == "pass"
+    panel = robustness_panel({"LM": lm, "Des2": des}, "LM", {"LM": BAND, "Des2": NO_BAND})
+    assert panel["profiles"]["Des2"]["passed"] and panel["profiles"]["Des2"]["band"] == [0.0,
+                                                                                         0.999]
+    assert "robustness Des2: passes every rule (not judged: conicity at 3 mm over the " \
+        "tolerance set" in panel_lines(panel)[1]
+    with pytest.raises(InputError, match="band"):
+        robustness_rules(des, lm, (0.0, 0.5))

@@ -587,13 +587,7 @@ class MPGA:
     def _decode(self, chrom: np.ndarray) -> np.ndarray:
         X = ops.bs2rv(chrom, self.lower, self.upper, self.config.precision_bits,
                       self.config.gray)
-        step = self.config.resolution
-        if step is None:
-            return X
-        # the grid from the lower bound, kept inside the box
-        k_max = np.floor((self.upper - self.lower) / step + 1e-9)
-        k = np.clip(np.round((X - self.lower) / step), 0.0, k_max)
-        return self.lower + k * step
+        return ops.snap(X, self.lower, self.upper, self.config.resolution)
 
     def _evaluate(
         self, chrom: np.ndarray, cache: EvaluationCache, problem: Problem | None = None
@@ -821,9 +815,13 @@ class MPGA:
         top = feasible[:RANKING_SIZE]
         if not top:
             return {}
-        chrom = np.stack([np.unpackbits(np.frombuffer(k, dtype=np.uint8))[:n_bits]
-                          for _, k, _ in top])
-        return {"ranking_x": self._decode(chrom),
+        if self.config.resolution is None:
+            chrom = np.stack([np.unpackbits(np.frombuffer(k, dtype=np.uint8))[:n_bits]
+                              for _, k, _ in top])
+            ranking_x = self._decode(chrom)
+        else:  # the keys are the snapped design vectors themselves (_cache_keys)
+            ranking_x = np.stack([np.frombuffer(k, dtype=float) for _, k, _ in top])
+        return {"ranking_x": ranking_x,
                 "ranking_f": np.array([f for f, _, _ in top], dtype=float),
                 "ranking_values": np.array([e.values for _, _, e in top], dtype=float)}
 

@@ -27,6 +27,7 @@ __all__ = [
     "crtbp",
     "bs2rv",
     "rv2bs",
+    "snap",
     "gray_to_binary",
     "ranking",
     "n_selected",
@@ -218,6 +219,21 @@ def rv2bs(
     shifts = np.arange(n_bits - 1, -1, -1, dtype=np.uint64)
     bits = (integer[..., None] >> shifts) & np.uint64(1)
     return bits.reshape(x.shape[0], -1).astype(np.uint8)
+
+
+def snap(X: np.ndarray, lower: np.ndarray, upper: np.ndarray, step: float | None
+         ) -> np.ndarray:
+    """``X`` snapped to the grid ``lower + k * step`` inside ``[lower, upper]``.
+
+    ``step`` None returns ``X`` unchanged (the design resolution of
+    ``MPGAConfig.resolution``; a point on the grid stays where it is).
+    """
+    if step is None:
+        return X
+    lower = np.asarray(lower, dtype=float)
+    k_max = np.floor((np.asarray(upper, dtype=float) - lower) / step + 1e-9)
+    k = np.clip(np.round((np.asarray(X, dtype=float) - lower) / step), 0.0, k_max)
+    return lower + k * step
 
 
 def ranking(objv: np.ndarray, selective_pressure: float = 2.0) -> np.ndarray:

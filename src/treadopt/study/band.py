@@ -80,6 +80,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from treadopt.errors import ContactError, InfeasibleProfileError
+from treadopt.optimize.operators import snap
 from treadopt.optimize.problem import ProfileDesignConfig, design_conicity, design_profile
 from treadopt.profiles import library
 from treadopt.stability.conicity_study import ConicityStudyResult, contact_points_3mm
@@ -120,6 +121,7 @@ class CaseBand:
         from some of them (:func:`seed_designs`).
     tolerance_seeds : tuple of design vectors (m), sample treads inside the
         band at every set-up of the tolerance set (rule 6; empty without one).
+    resolution : float or None, m: the GA's design grid the sample lies on.
     """
 
     case: int
@@ -134,6 +136,7 @@ class CaseBand:
     note: str
     seeds: tuple[tuple[float, ...], ...] = ()
     tolerance_seeds: tuple[tuple[float, ...], ...] = ()
+    resolution: float | None = None
 
     def to_json(self) -> dict:
         return {"case": f"case{self.case}", "rule": self.rule, "limits": list(self.limits),
@@ -162,7 +165,7 @@ def seed_designs(band: CaseBand, k: int, design: ProfileDesignConfig | None = No
     seeds = np.asarray(band.seeds, dtype=float)
     if design is not None and len(seeds) < k:
         n = 8 * SAMPLE_POINTS if max_points is None else int(max_points)
-        X, lam = reachable_designs(design, n)
+        X, lam = reachable_designs(design, n, band.resolution)
         seeds = X[(lam > band.limits[0]) & (lam < band.limits[1])]
     if seeds.size == 0 or k < 1:
         return np.zeros((0, 0))
@@ -170,14 +173,16 @@ def seed_designs(band: CaseBand, k: int, design: ProfileDesignConfig | None = No
     return seeds[idx]
 
 
-def reachable_designs(design: ProfileDesignConfig,
-                      n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+def reachable_designs(design: ProfileDesignConfig, n: int | None = None,
+                      resolution: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Constructible treads of a scrambled Sobol sample of the box, with their conicities.
 
     ``n`` points (default :data:`SAMPLE_POINTS`); deterministic (generator
     seed 0); designs violating g1/g2 or without a contact solution are left
-    out.  Returns ``(X, conicity)``: ``(k, n_var)`` design vectors (m) and
-    their equivalent conicities at 3 mm.
+    out.  With a ``resolution`` [m] the sample points are snapped to the GA's
+    design grid (``MPGAConfig.resolution``) first.  Returns ``(X,
+    conicity)``: ``(k, n_var)`` design vectors (m) and their equivalent
+    conicities at 3 mm.
     """
     from scipy.stats import qmc
 
@@ -185,7 +190,8 @@ def reachable_designs(design: ProfileDesignConfig,
     lo, hi = np.asarray(design.lower), np.asarray(design.upper)
     u = qmc.Sobol(lo.size, scramble=True, seed=0).random(n)
     xs, lam = [], []
-    for x in lo + u * (hi - lo):
+    # on the GA's design grid (MPGAConfig.resolution): a seed is then the design it becomes
+    for x in snap(lo + u * (hi - lo), lo, hi, resolution):
         try:
             lam.append(design_conicity(design_profile(x, design), design))
         except (InfeasibleProfileError, ContactError):
@@ -217,7 +223,8 @@ def _run_around(mask: np.ndarray, k: int) -> tuple[int, int]:
 
 def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
               required_speed: float, conicity_band: float, band_rule: str = "auto",
-              sample_points: int | None = None) -> tuple[ProfileDesignConfig, CaseBand]:
+              sample_points: int | None = None, resolution: float | None = None
+              ) -> tuple[ProfileDesignConfig, CaseBand]:
     """The design configuration of a case with its g3 band (module docstring).
 
     Parameters
@@ -233,6 +240,9 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
     band_rule : "auto" or "paper".
     sample_points : int, Sobol points of the reachability sample (default
         :data:`SAMPLE_POINTS`).
+    resolution : float, m, optional
+        The GA's design grid (``MPGAConfig.resolution``): the sample, and so
+        the GA's seeds, lie on it.
 
     Returns
     -------
@@ -252,13 +262,13 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
             seeds = tuple(tuple(map(float, x)) for x in sample_x[inside])
         return out, CaseBand(design.case, rule, tuple(float(v) for v in limits),
                              float(cfg.best_conicity), cfg.z1, cfg.z2, rng, adm,
-                             float(required_speed), note, seeds)
+                             float(required_speed), note, seeds, resolution=resolution)
 
     if band_rule == "paper":
         return band("paper", design, None, None, "the paper's band (band_rule = paper)")
     tolerant = bool(design.tolerance_setups)
     interior = study is None or study.has_interior_maximum
-    sample_x, reach = reachable_designs(design, sample_points)
+    sample_x, reach = reachable_designs(design, sample_points, resolution)
     if interior and reach.size and np.any((reach > paper[0]) & (reach < paper[1])):
         result = band("paper", design, reach, None,
                       "interior optimum and the case reaches best +- band: the paper's rule")
@@ -326,7 +336,7 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
             cone = library.conical_tread(float(study.slopes[k]))
             z1, z2 = contact_points_3mm(cone, study.rail, design.geometry, study.amplitude)
             cfg = replace(design, z1=z1, z2=z2, best_conicity=float(study.conicities[k]))
-            sample_x, reach = reachable_designs(cfg, sample_points)
+            sample_x, reach = reachable_designs(cfg, sample_points, resolution)
         if not reach.size:
             continue
         plain = decide(cfg, k, reach, "constructible treads")

@@ -492,7 +492,8 @@ def run_study(
         # the robust study's additions first: its tolerance set decides the cone (band.py rule 6)
         designs[case], bands[case] = case_band(
             robust_design(_design_config(config, case, study, runner), config, lm_share),
-            study, required, config.conicity_band, config.band_rule)
+            study, required, config.conicity_band, config.band_rule,
+            resolution=config.mpga.resolution if config.method == "mpga" else None)
     reference = next(iter(designs.values()))
     outcomes: dict[int, CaseOutcome] = {}
     for case, design in designs.items():

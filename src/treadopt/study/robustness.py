@@ -338,24 +338,31 @@ def robustness_rules(figures: RobustnessFigures, reference: RobustnessFigures,
     figures, reference : RobustnessFigures
         The profile and the reference tread (LM), on the same seeds.
     band : (lo, hi)
-        The study's admissible conicity band (g3).
+        The design case's conicity band (g3), or ``NO_BAND`` (0, 0.999) of a
+        case whose g3 the direct stability check replaced (study/band.py rule
+        3c): its ``conicity_tolerance`` rule is then n/a, the figures shown.
     resolution_kmh : float
         Resolution of the critical-speed search [km/h] (its bracket tolerance).
     """
+    from treadopt.study.band import NO_BAND
+
     lo, hi = (float(v) for v in band)
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise InputError("band", band, "0 < lo < hi")
+    no_band = (lo, hi) == tuple(NO_BAND)
+    if not no_band and not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise InputError("band", band, f"0 < lo < hi, or {NO_BAND} (no band)")
     if not (math.isfinite(resolution_kmh) and resolution_kmh >= 0):
         raise InputError("resolution_kmh", resolution_kmh, ">= 0 km/h")
     g, gr = figures.geometry, reference.geometry
     rules = []
     cmin, cmax = g.conicity_range
     n_fail = len(g.failures)
-    ok = None if not g.setups else (n_fail == 0 and lo <= cmin and cmax <= hi)
+    ok = None if not g.setups or no_band else (n_fail == 0 and lo <= cmin and cmax <= hi)
     value = (f"{n_fail} of {len(g.setups)} set-ups without contact table" if n_fail
              else f"{cmin:.3f}-{cmax:.3f} over {len(g.setups)} set-ups")
+    limit = ("none: the case has no g3 band (its g3 is the direct stability check)"
+             if no_band else f"inside {lo:.3f}-{hi:.3f}")
     rules.append(Rule("conicity_tolerance", "conicity at 3 mm over the tolerance set", value,
-                      f"inside {lo:.3f}-{hi:.3f}", _verdict(ok)))
+                      limit, _verdict(ok)))
     wide, ref_band = g.widest_band, gr.nominal_band
     ok = None if not (math.isfinite(ref_band) and g.setups) else (
         math.isfinite(wide) and wide <= 2.0 * ref_band)
@@ -565,7 +572,10 @@ def panel_lines(panel: dict) -> list[str]:
     profiles = panel.get("profiles", {})
     for name, entry in profiles.items():
         if entry["passed"]:
-            out.append(f"robustness {name}: passes every rule")
+            na = [r["name"] for r in entry["rules"] if r["verdict"] == "n/a"
+                  and r["key"] not in ("wear_life", "worn_conicity")]  # those: own lines
+            out.append(f"robustness {name}: passes every rule"
+                       + (f" (not judged: {'; '.join(na)})" if na else ""))
         else:
             bad = [r for r in entry["rules"] if r["verdict"] == "fail"]
             out.append(f"robustness {name}: FAILS " + "; ".join(
