@@ -137,7 +137,7 @@ def test_tolerance_set_takes_the_points_of_a_cone_that_holds_the_band(cones):
     from dataclasses import replace
 
     from treadopt.optimize.problem import design_conicity
-    from treadopt.study.robustness import tolerance_seeds
+    from treadopt.study.band import tolerance_seeds
 
     setups = _widest_flangeway()
     study = study_with(cones, [150, 145, 140, 120, 105, 95, 90])

@@ -174,7 +174,7 @@ def test_tolerance_seeds_are_feasible_at_every_set_up():
         design_profile,
         outside_tolerance,
     )
-    from treadopt.study.robustness import tolerance_seeds
+    from treadopt.study.band import tolerance_seeds
 
     setups = tuple((s.rail, s.geometry) for s in tolerance_setups(
         gauges_mm=(1435.0, 1441.0), back_to_backs_mm=(1350.0, 1356.0), cants=(40.0,),

@@ -81,12 +81,17 @@ import numpy as np
 
 from treadopt.errors import ContactError, InfeasibleProfileError
 from treadopt.optimize.operators import snap
-from treadopt.optimize.problem import ProfileDesignConfig, design_conicity, design_profile
+from treadopt.optimize.problem import (
+    ProfileDesignConfig,
+    design_conicity,
+    design_profile,
+    outside_tolerance,
+)
 from treadopt.profiles import library
 from treadopt.stability.conicity_study import ConicityStudyResult, contact_points_3mm
 
 __all__ = ["RULES", "CaseBand", "reachable_designs", "reachable_conicities", "admissible_cones",
-           "case_band", "seed_designs"]
+           "case_band", "seed_designs", "tolerance_seeds"]
 
 RULES = ("paper", "admissible", "stability-check", "no-tread")
 #: Points of the Sobol sample of a case's design box.
@@ -361,8 +366,6 @@ def case_band(design: ProfileDesignConfig, study: ConicityStudyResult | None,
 def _at_every_setup(result):
     """``result`` (config, CaseBand) with its tolerance seeds, or None if no in-band
     sample tread holds the band at every set-up of the config's tolerance set."""
-    from treadopt.study.robustness import tolerance_seeds
-
     cfg, cb = result
     if not cb.seeds:
         return None
@@ -374,3 +377,36 @@ def _at_every_setup(result):
                         note=cb.note + f"; {len(found)} in-band sample treads (at most "
                         f"{TOLERANCE_SEEDS} sought, {TOLERANCE_CHECKS} checked) stay inside it "
                         "at every set-up of the tolerance set")
+
+
+def tolerance_seeds(candidates: np.ndarray, k: int, design, max_checks: int = 200
+                    ) -> np.ndarray:
+    """Up to ``k`` of ``candidates`` (design vectors in the nominal band) whose
+    conicity stays in the band at every set-up of ``design.tolerance_setups``:
+    the robust GA's feasible starting points.
+
+    The candidates are tried in an order spread evenly over the sample (the
+    first, the last, the middle, ...), at most ``max_checks`` of them, so the
+    cost stays bounded (a check is one contact table per set-up).
+    """
+    X = np.asarray(candidates, dtype=float).reshape(-1, 3) if np.size(candidates) else (
+        np.zeros((0, 3)))
+    if X.shape[0] == 0 or k < 1:
+        return np.zeros((0, 0))
+    order, seen, step = [], set(), X.shape[0]
+    while step >= 1 and len(order) < X.shape[0]:  # a coarse-to-fine sweep of the sample
+        new = [i for i in range(0, X.shape[0], step) if i not in seen]
+        order += new
+        seen.update(new)
+        step //= 2
+    found = []
+    for i in order[:max_checks]:
+        try:
+            wheel = design_profile(X[i], design)
+        except InfeasibleProfileError:
+            continue
+        if not outside_tolerance(wheel, design):
+            found.append(X[i])
+            if len(found) == k:
+                break
+    return np.array(found) if found else np.zeros((0, 0))

@@ -27,7 +27,7 @@ from treadopt.profiles.io import write_csv
 from treadopt.stability.conicity_study import (
     ConicityStudyResult,
 )
-from treadopt.study.band import CaseBand, case_band, seed_designs
+from treadopt.study.band import CaseBand, case_band, seed_designs, tolerance_seeds
 from treadopt.study.config import StudyConfig, load_wagon, resolve_profile
 from treadopt.study.conicity import _check_study_key, _conicity_stage
 from treadopt.study.design import (
@@ -65,7 +65,6 @@ from treadopt.study.robustness import (
     required_speed,
     robust_design,
     robustness_stage,
-    tolerance_seeds,
     wear_share_of,
     with_seeds,
     with_wagon,

@@ -69,6 +69,7 @@ from treadopt.contact.table import build_contact_table
 from treadopt.errors import ContactError, InfeasibleProfileError, InputError
 from treadopt.profiles import library
 from treadopt.profiles.core import Profile
+from treadopt.study.band import NO_BAND
 from treadopt.study.wear_life import PanelWearSettings, WearLifeFigures, panel_wear_life
 
 __all__ = [
@@ -344,8 +345,6 @@ def robustness_rules(figures: RobustnessFigures, reference: RobustnessFigures,
     resolution_kmh : float
         Resolution of the critical-speed search [km/h] (its bracket tolerance).
     """
-    from treadopt.study.band import NO_BAND
-
     lo, hi = (float(v) for v in band)
     no_band = (lo, hi) == tuple(NO_BAND)
     if not no_band and not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
@@ -741,39 +740,3 @@ def required_speed(config, reference_conservative_kmh: float | None) -> float:
             need = max(need, reference_conservative_kmh
                        - config.conicity_study.speed_tolerance_kmh)
     return need
-
-
-def tolerance_seeds(candidates: np.ndarray, k: int, design, max_checks: int = 200
-                    ) -> np.ndarray:
-    """Up to ``k`` of ``candidates`` (design vectors in the nominal band) whose
-    conicity stays in the band at every set-up of ``design.tolerance_setups``:
-    the robust GA's feasible starting points.
-
-    The candidates are tried in an order spread evenly over the sample (the
-    first, the last, the middle, ...), at most ``max_checks`` of them, so the
-    cost stays bounded (a check is one contact table per set-up).
-    """
-    from treadopt.errors import InfeasibleProfileError
-    from treadopt.optimize.problem import design_profile, outside_tolerance
-
-    X = np.asarray(candidates, dtype=float).reshape(-1, 3) if np.size(candidates) else (
-        np.zeros((0, 3)))
-    if X.shape[0] == 0 or k < 1:
-        return np.zeros((0, 0))
-    order, seen, step = [], set(), X.shape[0]
-    while step >= 1 and len(order) < X.shape[0]:  # a coarse-to-fine sweep of the sample
-        new = [i for i in range(0, X.shape[0], step) if i not in seen]
-        order += new
-        seen.update(new)
-        step //= 2
-    found = []
-    for i in order[:max_checks]:
-        try:
-            wheel = design_profile(X[i], design)
-        except InfeasibleProfileError:
-            continue
-        if not outside_tolerance(wheel, design):
-            found.append(X[i])
-            if len(found) == k:
-                break
-    return np.array(found) if found else np.zeros((0, 0))
