@@ -11,6 +11,7 @@ from treadopt.wear.evolution import profile_grid
 from treadopt.wear.measures import (
     LIMITS,
     first_limit,
+    first_limits,
     hollow_depth,
     profile_measures,
     reprofiling,
@@ -64,3 +65,14 @@ def test_first_limit_interpolates_between_steps():
     # 27.5 mm is reached 4/5 of the way from 29.5 to 27.0
     assert lim is sd and km == pytest.approx(180.0)
     assert first_limit(hist[:2], [sd]) is None
+
+
+def test_first_limits_reads_each_wheel_of_a_history():
+    # the same interpolation per wheel: the left flange reaches 27.5 mm at 180 km (4/5 of
+    # the way from 29.5 to 27.0), the right one never does
+    sd = [lim for lim in LIMITS if lim.key == "Sd_mm"][0]
+    records = [{"mileage_km": km, "left": {"Sd_mm": left}, "right": {"Sd_mm": 32.0}}
+               for km, left in ((0.0, 32.0), (100.0, 29.5), (200.0, 27.0))]
+    hits = first_limits(records, [sd])
+    assert list(hits) == ["left", "right"] and hits["right"] is None
+    assert hits["left"][1] is sd and hits["left"][0] == pytest.approx(180.0)

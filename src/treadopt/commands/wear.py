@@ -104,12 +104,10 @@ def _save(fig, path: Path) -> Path:
 
 def _summary(history, duty, settings, wheel_name: str, life=None, performance=None) -> dict:
     from treadopt.wear.duty import duty_to_dict
-    from treadopt.wear.evolution import _side_records
-    from treadopt.wear.measures import LIMITS, first_limit
+    from treadopt.wear.measures import LIMITS, first_limits
 
     limits = {}
-    for side, name in ((0, "left"), (1, "right")):
-        hit = first_limit(_side_records(history.records, side))
+    for name, hit in first_limits(history.records).items():
         limits[name] = None if hit is None else {
             "mileage_km": hit[0], "measure": hit[1].key, "bound_mm": hit[1].bound,
             "kind": hit[1].kind, "source": hit[1].source, "value_mm": hit[2]}

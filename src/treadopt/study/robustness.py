@@ -469,8 +469,7 @@ def with_seeds(design, seeds):
 
 
 def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criteria_loaded: dict,
-                        critical: dict | None = None,
-                        wear_life: PanelWearSettings | None = None) -> RobustnessFigures:
+                        critical: dict | None = None) -> RobustnessFigures:
     """The panel's figures of one profile (top-level: picklable for a process pool).
 
     Parameters
@@ -485,10 +484,6 @@ def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criter
     critical : dict, optional
         The final evaluation's critical-speed figures (``conservative_kmh``,
         ``median_kmh``), km/h.
-    wear_life : PanelWearSettings, optional
-        Run the panel's wear evolution of ``wheel`` on ``design.rail`` here
-        (serially; :func:`robustness_stage` runs it on its pool instead);
-        None: no wear-life figures (``wear_life_note`` says so).
 
     Returns
     -------
@@ -509,15 +504,13 @@ def evaluate_robustness(name: str, wheel: Profile, design, loaded_design, criter
     loaded = seed_objective(wheel, loaded_design, keep_also=work)
     share, start = work.strip(STRIP_WIDTH)
     critical = critical or {}
-    life = None if wear_life is None else panel_wear_life(wheel, library.get(design.rail),
-                                                          wear_life)
     return RobustnessFigures(
         name, geometry,
         None if not math.isfinite(share) else share,
         None if not math.isfinite(start) else start,
         critical.get("conservative_kmh"), critical.get("median_kmh"),
         loaded, verdicts(loaded, criteria_loaded) if loaded.get("status") == "ok" else None,
-        life, None if wear_life is not None else "wear life not asked for")
+        wear_life_note="wear life not asked for")  # robustness_stage adds it (wear_lives)
 
 
 def robustness_panel(figures: dict[str, RobustnessFigures], reference: str,

@@ -43,8 +43,8 @@ from treadopt.errors import InputError
 from treadopt.limits import check_range
 from treadopt.profiles.core import Profile
 from treadopt.wear.duty import Duty, default_duty
-from treadopt.wear.evolution import WearStopped, _side_records, run_wear
-from treadopt.wear.measures import first_limit
+from treadopt.wear.evolution import WearStopped, run_wear
+from treadopt.wear.measures import first_limits
 from treadopt.wear.patch import LAWS
 from treadopt.wear.step import WearSettings
 
@@ -228,11 +228,8 @@ def wear_life_from_records(records: list[dict], target_km: float, window_km: flo
         raise InputError("records", records, "one or more states of a wear history")
     if not (math.isfinite(window_km) and 0.0 < window_km <= target_km):
         raise InputError("window_km", window_km, f"(0, {target_km:g}] km")
-    hits = []
-    for side, name in ((0, "left"), (1, "right")):
-        hit = first_limit(_side_records(records, side))
-        if hit is not None:
-            hits.append((hit[0], name, hit[1]))
+    hits = [(hit[0], name, hit[1]) for name, hit in first_limits(records).items()
+            if hit is not None]
     limit = min(hits, key=lambda h: h[0]) if hits else None
     reached = float(records[-1]["mileage_km"])
     done = reached >= target_km - 1e-3

@@ -298,21 +298,15 @@ def run_wear(wheel_left, rail, duty: Duty, settings: WearSettings, mileage: floa
         hist.records.append(rec)
         hist.done = hist.mileage_km * 1e3 >= mileage - 1.0
         if stop_at_limit:
-            from treadopt.wear.measures import first_limit
+            from treadopt.wear.measures import first_limits
 
-            if first_limit(_side_records(hist.records, 0)) or first_limit(
-                    _side_records(hist.records, 1)):
+            if any(first_limits(hist.records).values()):
                 hist.done = True
         if checkpoint is not None:
             hist.save(checkpoint)
         if progress is not None:
             progress("step", rec)
     return hist
-
-
-def _side_records(records, side: int) -> list[dict]:
-    name = ("left", "right")[side]
-    return [{"mileage_km": r["mileage_km"], **r[name]} for r in records]
 
 
 def write_summary(path, history: WearHistory, extra: dict | None = None) -> Path:

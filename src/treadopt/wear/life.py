@@ -43,7 +43,7 @@ import numpy as np
 
 from treadopt.assess._io import json_safe
 from treadopt.errors import InputError
-from treadopt.wear.measures import LIMITS, first_limit
+from treadopt.wear.measures import LIMITS, first_limits
 
 __all__ = ["NEW_DIAMETER", "LAST_TURNING_DIAMETER", "DIAMETER_SOURCE", "WheelLife",
            "wheel_life"]
@@ -89,10 +89,6 @@ class WheelLife:
         return json_safe(dict(self.__dict__))
 
 
-def _side(records, name):
-    return [{"mileage_km": r["mileage_km"], **r[name]} for r in records]
-
-
 def wheel_life(records, new_diameter: float = NEW_DIAMETER,
                last_turning_diameter: float = LAST_TURNING_DIAMETER,
                limits=LIMITS) -> WheelLife:
@@ -117,11 +113,8 @@ def wheel_life(records, new_diameter: float = NEW_DIAMETER,
         raise InputError("last_turning_diameter", last_turning_diameter,
                          f"< new_diameter = {new_diameter} m")
     dn, dl = 1e3 * new_diameter, 1e3 * last_turning_diameter
-    hits = []
-    for name in ("left", "right"):
-        hit = first_limit(_side(records, name), limits)
-        if hit is not None:
-            hits.append((hit[0], hit[1].key, name))
+    hits = [(hit[0], hit[1].key, name) for name, hit in first_limits(records, limits).items()
+            if hit is not None]
     if not hits:
         last = records[-1]["mileage_km"] if records else 0.0
         return WheelLife(None, None, None, None, dn, dl, None, None,

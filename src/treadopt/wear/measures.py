@@ -33,7 +33,7 @@ from treadopt.profiles import measures as pm
 from treadopt.profiles.core import Profile
 
 __all__ = ["LIMITS", "Limit", "hollow_depth", "profile_measures", "reprofiling",
-           "first_limit", "FLANGE_ANGLE"]
+           "first_limit", "first_limits", "FLANGE_ANGLE"]
 
 #: Contact angle [rad] where the flange begins: 14 deg, the flange-contact
 #: criterion of the wagon model (treadopt.vehicle.wheelrail); wear on the
@@ -163,3 +163,12 @@ def first_limit(history: list[dict], limits=LIMITS):
                 break
             prev = (rec["mileage_km"], v)
     return best
+
+
+def first_limits(records: list[dict], limits=LIMITS) -> dict:
+    """:func:`first_limit` of each wheel of a wear history's records (each with
+    ``mileage_km`` and the measures of ``left`` and ``right``):
+    ``{"left": hit or None, "right": hit or None}``."""
+    return {side: first_limit([{"mileage_km": r["mileage_km"], **r[side]} for r in records],
+                              limits)
+            for side in ("left", "right")}
